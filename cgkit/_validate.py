@@ -1,0 +1,229 @@
+"""Input validation shared by the whole package.
+
+Every public function converts and checks its inputs here, once, before any
+compute. Each message names the offending argument, e.g.
+"`faces` must have shape (F, 3); got (10, 4)".
+"""
+
+from __future__ import annotations
+
+import numbers
+from typing import Iterable
+
+import numpy as np
+
+__all__ = [
+    "as_points",
+    "as_vector",
+    "as_faces",
+    "as_image",
+    "as_matrix",
+    "as_scalar",
+    "as_positive_int",
+    "check_finite",
+    "check_choice",
+]
+
+
+def _shape_str(shape) -> str:
+    return "(" + ", ".join(str(s) for s in shape) + (",)" if len(shape) == 1 else ")")
+
+
+def check_finite(name: str, array) -> None:
+    """Raise ``ValueError`` if ``array`` holds NaN or infinity.
+
+    Parameters
+    ----------
+    name : str
+        Argument name used in the message.
+    array : ndarray
+        Floating-point array to check.
+    """
+    a = np.asarray(array)
+    if a.dtype.kind in "fc" and a.size and not np.isfinite(a).all():
+        bad = np.argwhere(~np.isfinite(a))
+        raise ValueError(
+            f"`{name}` must be finite; got {len(bad)} non-finite value(s), first at index "
+            f"{tuple(int(i) for i in bad[0])}"
+        )
+
+
+def _as_float_array(name: str, value, dtype) -> np.ndarray:
+    try:
+        a = np.asarray(value)
+    except Exception as exc:  # ragged lists and the like
+        raise TypeError(f"`{name}` must be array-like of numbers; {exc}") from None
+    if a.dtype.kind not in "biuf":
+        raise TypeError(f"`{name}` must hold real numbers; got dtype {a.dtype}")
+    return np.ascontiguousarray(a, dtype=dtype)
+
+
+def as_points(name: str, value, dim: int | Iterable[int] = 3, *, dtype=np.float64,
+              finite: bool = True, allow_single: bool = False) -> np.ndarray:
+    """Convert ``value`` to a contiguous (N, dim) float array.
+
+    Parameters
+    ----------
+    name : str
+        Argument name used in messages.
+    value : array_like
+        Points, shape (N, dim) (or (dim,) when ``allow_single``).
+    dim : int or iterable of int
+        Accepted column count(s).
+    dtype : numpy dtype
+        Output dtype (float64 by default).
+    finite : bool
+        Reject NaN and infinity.
+    allow_single : bool
+        Accept a single point of shape (dim,) and return it as shape (dim,).
+
+    Returns
+    -------
+    ndarray
+        The converted array (a new array whenever conversion was needed).
+    """
+    dims = (dim,) if isinstance(dim, numbers.Integral) else tuple(dim)
+    a = _as_float_array(name, value, dtype)
+    want = " or ".join(f"(N, {d})" for d in dims)
+    if a.ndim == 1 and allow_single:
+        if a.shape[0] not in dims:
+            raise ValueError(f"`{name}` must have shape {want} or ({dims[0]},); got {_shape_str(a.shape)}")
+    elif a.ndim != 2 or a.shape[1] not in dims:
+        raise ValueError(f"`{name}` must have shape {want}; got {_shape_str(a.shape)}")
+    if finite:
+        check_finite(name, a)
+    return a
+
+
+def as_vector(name: str, value, dim: int = 3, *, dtype=np.float64) -> np.ndarray:
+    """Convert ``value`` to a finite float vector of shape (dim,)."""
+    a = _as_float_array(name, value, dtype)
+    if a.shape != (dim,):
+        raise ValueError(f"`{name}` must have shape ({dim},); got {_shape_str(a.shape)}")
+    check_finite(name, a)
+    return a
+
+
+def as_faces(name: str, value, n_vertices: int | None = None, *, corners: int = 3) -> np.ndarray:
+    """Convert ``value`` to a contiguous (F, corners) int64 index array.
+
+    Parameters
+    ----------
+    name : str
+        Argument name used in messages.
+    value : array_like
+        Integer face indices.
+    n_vertices : int, optional
+        When given, every index must lie in ``[0, n_vertices)``.
+    corners : int
+        Vertices per face (3 for triangles).
+
+    Raises
+    ------
+    TypeError
+        If the indices are not integers (floats with integral values are accepted).
+    ValueError
+        If the shape is wrong or an index is out of range.
+    """
+    try:
+        a = np.asarray(value)
+    except Exception as exc:
+        raise TypeError(f"`{name}` must be an integer array; {exc}") from None
+    if a.size == 0:
+        a = a.reshape(0, corners)
+    if a.ndim != 2 or a.shape[1] != corners:
+        raise ValueError(f"`{name}` must have shape (F, {corners}); got {_shape_str(a.shape)}")
+    if a.dtype.kind == "f":
+        if not np.isfinite(a).all() or not np.all(a == np.round(a)):
+            raise TypeError(f"`{name}` must hold integer indices; got non-integral values of dtype {a.dtype}")
+    elif a.dtype.kind not in "iub":
+        raise TypeError(f"`{name}` must hold integer indices; got dtype {a.dtype}")
+    a = np.ascontiguousarray(a, dtype=np.int64)
+    if a.size:
+        lo, hi = int(a.min()), int(a.max())
+        if lo < 0:
+            raise ValueError(f"`{name}` holds a negative index ({lo})")
+        if n_vertices is not None and hi >= n_vertices:
+            raise ValueError(
+                f"`{name}` indexes past the vertex count: max index {hi}, but only {n_vertices} vertices"
+            )
+    return a
+
+
+def as_image(name: str, value, *, dtype=np.float64, channels: bool | None = None,
+             finite: bool = True, allow_empty: bool = False) -> np.ndarray:
+    """Convert ``value`` to a contiguous float image of shape (H, W) or (H, W, C).
+
+    Parameters
+    ----------
+    name : str
+        Argument name used in messages.
+    value : array_like
+        Image data.
+    dtype : numpy dtype
+        Output floating dtype (float32 or float64); integer input is converted.
+    channels : bool, optional
+        True: require (H, W, C); False: require (H, W); None: accept both.
+    finite : bool
+        Reject NaN and infinity.
+    allow_empty : bool
+        Accept H == 0 or W == 0.
+    """
+    a = _as_float_array(name, value, dtype)
+    ok_ndim = {True: (3,), False: (2,), None: (2, 3)}[channels]
+    if a.ndim not in ok_ndim:
+        want = " or ".join({2: "(H, W)", 3: "(H, W, C)"}[d] for d in ok_ndim)
+        raise ValueError(f"`{name}` must have shape {want}; got {_shape_str(a.shape)}")
+    if not allow_empty and (a.shape[0] == 0 or a.shape[1] == 0):
+        raise ValueError(f"`{name}` must not be empty; got shape {_shape_str(a.shape)}")
+    if finite:
+        check_finite(name, a)
+    return a
+
+
+def as_matrix(name: str, value, shape: tuple[int, int] = (4, 4)) -> np.ndarray:
+    """Convert ``value`` to a finite float64 matrix of the given shape."""
+    a = _as_float_array(name, value, np.float64)
+    if a.shape != tuple(shape):
+        raise ValueError(f"`{name}` must have shape {_shape_str(shape)}; got {_shape_str(a.shape)}")
+    check_finite(name, a)
+    return a
+
+
+def as_scalar(name: str, value, *, lo: float | None = None, hi: float | None = None,
+              lo_open: bool = False, hi_open: bool = False) -> float:
+    """Convert ``value`` to a finite float, optionally checked against a range.
+
+    ``lo_open``/``hi_open`` make the corresponding bound exclusive.
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
+        a = np.asarray(value)
+        if a.shape != () or a.dtype.kind not in "iuf":
+            raise TypeError(f"`{name}` must be a real number; got {type(value).__name__}")
+        value = a.item()
+    v = float(value)
+    if not np.isfinite(v):
+        raise ValueError(f"`{name}` must be finite; got {v}")
+    if lo is not None and (v < lo or (lo_open and v == lo)):
+        raise ValueError(f"`{name}` must be {'>' if lo_open else '>='} {lo}; got {v}")
+    if hi is not None and (v > hi or (hi_open and v == hi)):
+        raise ValueError(f"`{name}` must be {'<' if hi_open else '<='} {hi}; got {v}")
+    return v
+
+
+def as_positive_int(name: str, value, *, allow_zero: bool = False) -> int:
+    """Convert ``value`` to a positive (or non-negative) Python int."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral, np.integer)):
+        raise TypeError(f"`{name}` must be an integer; got {type(value).__name__}")
+    v = int(value)
+    if v < 0 or (v == 0 and not allow_zero):
+        raise ValueError(f"`{name}` must be {'>= 0' if allow_zero else '> 0'}; got {v}")
+    return v
+
+
+def check_choice(name: str, value, choices: Iterable[str]) -> str:
+    """Check that ``value`` is one of the documented string ``choices``."""
+    choices = tuple(choices)
+    if not isinstance(value, str) or value not in choices:
+        raise ValueError(f"`{name}` must be one of {', '.join(repr(c) for c in choices)}; got {value!r}")
+    return value
