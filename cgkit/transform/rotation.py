@@ -79,7 +79,10 @@ def axis_angle_to_matrix(axis, angle):
 
 
 def matrix_to_quaternion(m, *, tol: float = 1e-6):
-    """Unit quaternion ``(w, x, y, z)``, ``w >= 0``, of a rotation matrix.
+    """Unit quaternion ``(w, x, y, z)`` of a rotation matrix, in canonical sign.
+
+    ``q`` and ``-q`` are the same rotation; the one returned has ``w > 0``, or
+    for a half-turn (``w == 0``) its first nonzero component positive.
 
     Uses Shepperd's method: the largest of ``4w^2, 4x^2, 4y^2, 4z^2`` (all
     read off the diagonal) is taken by square root, the rest by division, so
@@ -106,7 +109,13 @@ def matrix_to_quaternion(m, *, tol: float = 1e-6):
         q = [(r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, s / 4]
     q = np.asarray(q)
     q /= np.linalg.norm(q)
-    return -q if q[0] < 0 else q
+    return _canonical(q)
+
+
+def _canonical(q):
+    # q and -q are the same rotation: pick w > 0, or at w == 0 the first nonzero component > 0.
+    lead = q[np.flatnonzero(q)[0]]
+    return -q if lead < 0 else q
 
 
 def quaternion_to_matrix(q):

@@ -1,0 +1,48 @@
+"""The ``cgkit`` command line. It only parses arguments and calls :mod:`cgkit.scene`."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+
+def _cmd_transforms(args) -> int:
+    from .image import save_image
+    from .scene.viewing_pipeline import demo
+
+    stages, img = demo(args.width, args.height, angle=np.radians(args.angle_deg))
+    np.set_printoptions(precision=4, suppress=True)
+    for name in ("model", "view", "projection", "viewport"):
+        print(f"M_{name} =\n{getattr(stages, name)}\n")
+    print("cube corner (1, 1, 1) at each stage:")
+    for name in ("world", "camera", "clip", "ndc", "screen"):
+        print(f"  {name:7s} {getattr(stages, name)[-1]}")
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    save_image(out, img)
+    print(f"wrote {out}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="cgkit", description="cgkit: the GAMES101 course as a graphics toolkit")
+    sub = p.add_subparsers(dest="command", required=True)
+    t = sub.add_parser("transforms", help="walk a cube through the viewing pipeline and draw its wireframe")
+    t.add_argument("--out", default="out/transforms.png", help="PNG to write (default: %(default)s)")
+    t.add_argument("--width", type=int, default=320)
+    t.add_argument("--height", type=int, default=240)
+    t.add_argument("--angle-deg", type=float, default=35.0, help="model rotation about y, in degrees")
+    t.set_defaults(func=_cmd_transforms)
+    return p
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""cgkit.scene: scenes and the entry points that the command line calls."""

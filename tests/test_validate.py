@@ -1,0 +1,50 @@
+import numpy as np
+import pytest
+
+from cgkit._validate import (
+    as_faces, as_image, as_matrix, as_points, as_positive_int, as_scalar, as_vector, check_choice, check_finite,
+)
+
+
+def test_as_points_shapes_and_messages():
+    assert as_points("p", [[1, 2, 3]]).dtype == np.float64
+    with pytest.raises(ValueError, match=r"`p` must have shape \(N, 3\); got \(2, 4\)"):
+        as_points("p", np.zeros((2, 4)))
+    with pytest.raises(ValueError, match="`p` must be finite.*first at index \\(1, 0\\)"):
+        as_points("p", [[0, 0, 0], [np.nan, 0, 0]])
+    with pytest.raises(TypeError, match="`p` must hold real numbers"):
+        as_points("p", [["a", "b", "c"]])
+    assert as_points("p", [1, 2], 2, allow_single=True).shape == (2,)
+    np.testing.assert_array_equal(as_vector("v", [1, 2, 3]), [1, 2, 3])
+
+
+def test_as_faces_rejects_bad_indices():
+    assert as_faces("faces", [[0, 1, 2]], 3).dtype == np.int64
+    assert as_faces("faces", [], 0).shape == (0, 3)
+    with pytest.raises(ValueError, match=r"`faces` must have shape \(F, 3\); got \(10, 4\)"):
+        as_faces("faces", np.zeros((10, 4), int))
+    with pytest.raises(ValueError, match="indexes past the vertex count"):
+        as_faces("faces", [[0, 1, 3]], 3)
+    with pytest.raises(ValueError, match="negative index"):
+        as_faces("faces", [[0, -1, 2]], 3)
+    with pytest.raises(TypeError, match="integer indices"):
+        as_faces("faces", [[0.5, 1, 2]])
+
+
+def test_scalar_int_choice_image_matrix():
+    assert as_scalar("x", np.float32(2.5)) == 2.5
+    with pytest.raises(ValueError, match="`x` must be > 0"):
+        as_scalar("x", 0, lo=0, lo_open=True)
+    with pytest.raises(TypeError, match="`x` must be a real number"):
+        as_scalar("x", "1")
+    with pytest.raises(TypeError, match="`n` must be an integer"):
+        as_positive_int("n", True)
+    assert as_positive_int("n", 0, allow_zero=True) == 0
+    with pytest.raises(ValueError, match="`mode` must be one of 'a', 'b'; got 'c'"):
+        check_choice("mode", "c", ("a", "b"))
+    with pytest.raises(ValueError, match="`image` must not be empty"):
+        as_image("image", np.zeros((0, 3)))
+    assert as_image("image", np.zeros((0, 3)), allow_empty=True).shape == (0, 3)
+    with pytest.raises(ValueError, match=r"`m` must have shape \(4, 4\)"):
+        as_matrix("m", np.eye(3))
+    check_finite("ok", np.array([1, 2]))
