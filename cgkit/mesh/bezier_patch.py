@@ -156,8 +156,9 @@ def tessellate_bezier_patch(control_net, *, resolution=8, drop_degenerate=True):
     resolution : int or (int, int)
         Number of quads along u and along v.
     drop_degenerate : bool
-        Drop triangles with two corners at exactly the same position (they
-        appear along collapsed patch edges).
+        Drop triangles whose doubled area is below 1e-12 times the squared
+        bounding-box diagonal (they appear along collapsed patch edges, where
+        two corners coincide up to rounding).
 
     Returns
     -------
@@ -198,7 +199,8 @@ def tessellate_bezier_patch(control_net, *, resolution=8, drop_degenerate=True):
     F = F.reshape(2, -1, 3).transpose(1, 0, 2).reshape(-1, 3)  # the two triangles of a quad together
     if drop_degenerate:
         p = S[F]
-        same = ((p[:, 0] == p[:, 1]).all(1) | (p[:, 1] == p[:, 2]).all(1) | (p[:, 2] == p[:, 0]).all(1))
-        F = F[~same]
+        area2 = np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+        diag = float(np.linalg.norm(S.max(0) - S.min(0))) if S.size else 0.0
+        F = F[area2 > 1e-12 * diag * diag]
     uv = np.stack([U.ravel(), V.ravel()], axis=1)
     return Mesh(S, F, normals=N, uv=uv)
