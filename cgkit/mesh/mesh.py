@@ -10,10 +10,16 @@ then ``uv``/``normals`` may have any number of rows.
 from __future__ import annotations
 
 import dataclasses
+from functools import cached_property
 
 import numpy as np
 
 from .._validate import as_faces, as_points
+from . import boundary as _boundary
+from . import manifold as _manifold
+from . import normals as _normals
+from . import topology as _topology
+from . import validation as _validation
 
 __all__ = ["Mesh"]
 
@@ -22,6 +28,17 @@ def _readonly(a):
     if a is not None:
         a.setflags(write=False)
     return a
+
+
+def _frozen(*arrays):
+    """Make derived arrays (or sparse matrices) read-only before caching them."""
+    for a in arrays:
+        if isinstance(a, np.ndarray):
+            a.setflags(write=False)
+        elif hasattr(a, "data") and isinstance(a.data, np.ndarray):
+            for part in ("data", "indices", "indptr"):
+                getattr(a, part).setflags(write=False)
+    return arrays[0] if len(arrays) == 1 else arrays
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -44,6 +61,19 @@ class Mesh:
         Per-vertex tangents (a 4th component holds the bitangent sign).
     uv_faces, normal_faces : array_like, shape (F, 3), optional
         Per-corner indices into ``uv`` and ``normals``.
+
+    Notes
+    -----
+    Derived data are ``functools.cached_property`` attributes computed on first
+    use by the plain functions of this package (``face_normals``,
+    ``vertex_normals``, ``unique_edges``, ...) and cached as read-only arrays:
+    ``face_normals``, ``face_areas``, ``face_valid``, ``corner_angles``,
+    ``vertex_normals`` (angle-weighted), ``vertex_normals_valid``, ``edges``,
+    ``face_edges``, ``edge_face_counts``, ``edge_faces``, ``vertex_adjacency``,
+    ``vertex_faces``, ``face_adjacency``, ``boundary_edges``,
+    ``boundary_loops``, ``euler_characteristic``, ``is_edge_manifold``,
+    ``is_watertight``, ``validation``. The stored ``normals`` field (given
+    normals) is independent of the computed ``vertex_normals``.
 
     Raises
     ------
@@ -112,6 +142,120 @@ class Mesh:
     def is_empty(self) -> bool:
         """True if the mesh has no faces."""
         return self.n_faces == 0
+
+    # -- derived geometry ---------------------------------------------------
+    @cached_property
+    def _face_normals_valid(self):
+        return _frozen(*_normals.face_normals(self.vertices, self.faces))
+
+    @cached_property
+    def face_normals(self) -> np.ndarray:
+        """(F, 3) unit face normals, zero for zero-area faces (:func:`face_normals`)."""
+        return self._face_normals_valid[0]
+
+    @cached_property
+    def face_valid(self) -> np.ndarray:
+        """(F,) bool, False for zero-area faces."""
+        return self._face_normals_valid[1]
+
+    @cached_property
+    def face_areas(self) -> np.ndarray:
+        """(F,) face areas (:func:`face_areas`)."""
+        return _frozen(_normals.face_areas(self.vertices, self.faces))
+
+    @cached_property
+    def area(self) -> float:
+        """Total surface area."""
+        return float(self.face_areas.sum())
+
+    @cached_property
+    def corner_angles(self) -> np.ndarray:
+        """(F, 3) interior angles at each face corner (:func:`corner_angles`)."""
+        return _frozen(_normals.corner_angles(self.vertices, self.faces))
+
+    @cached_property
+    def _vertex_normals_valid(self):
+        return _frozen(*_normals.vertex_normals(self.vertices, self.faces, weighting="angle"))
+
+    @cached_property
+    def vertex_normals(self) -> np.ndarray:
+        """(N, 3) angle-weighted vertex normals, zero where undefined (:func:`vertex_normals`)."""
+        return self._vertex_normals_valid[0]
+
+    @cached_property
+    def vertex_normals_valid(self) -> np.ndarray:
+        """(N,) bool, False for isolated vertices and vertices with only zero-area faces."""
+        return self._vertex_normals_valid[1]
+
+    # -- derived topology ---------------------------------------------------
+    @cached_property
+    def _unique_edges(self):
+        return _frozen(*_topology._unique_edges(self.faces))
+
+    @cached_property
+    def edges(self) -> np.ndarray:
+        """(E, 2) unique undirected edges, ``i <= j``, sorted (:func:`unique_edges`)."""
+        return self._unique_edges[0]
+
+    @cached_property
+    def face_edges(self) -> np.ndarray:
+        """(F, 3) index into ``edges`` of each face's half-edge ``j -> j + 1``."""
+        return self._unique_edges[1]
+
+    @cached_property
+    def edge_face_counts(self) -> np.ndarray:
+        """(E,) number of faces on each edge."""
+        return self._unique_edges[2]
+
+    @cached_property
+    def edge_faces(self):
+        """(E, F) sparse edge-face incidence (:func:`edge_face_adjacency`)."""
+        return _frozen(_topology.edge_face_adjacency(self.faces))
+
+    @cached_property
+    def vertex_adjacency(self):
+        """(N, N) sparse vertex-vertex adjacency (:func:`vertex_adjacency`)."""
+        return _frozen(_topology.vertex_adjacency(self.faces, n_vertices=self.n_vertices))
+
+    @cached_property
+    def vertex_faces(self):
+        """(N, F) sparse vertex-face incidence (:func:`vertex_face_adjacency`)."""
+        return _frozen(_topology.vertex_face_adjacency(self.faces, n_vertices=self.n_vertices))
+
+    @cached_property
+    def face_adjacency(self):
+        """(F, F) sparse face-face adjacency across edges (:func:`face_adjacency`)."""
+        return _frozen(_topology.face_adjacency(self.faces))
+
+    @cached_property
+    def boundary_edges(self) -> np.ndarray:
+        """(B, 2) directed boundary half-edges (:func:`boundary_edges`)."""
+        return _frozen(_boundary.boundary_edges(self.faces))
+
+    @cached_property
+    def boundary_loops(self) -> tuple:
+        """Ordered boundary vertex loops (:func:`boundary_loops`), a tuple of arrays."""
+        return tuple(_frozen(a) for a in _boundary.boundary_loops(self.faces))
+
+    @cached_property
+    def euler_characteristic(self) -> int:
+        """V - E + F over referenced vertices (:func:`euler_characteristic`)."""
+        return _topology.euler_characteristic(self.faces)
+
+    @cached_property
+    def is_edge_manifold(self) -> bool:
+        """True when no edge has more than two faces."""
+        return _manifold.is_edge_manifold(self.faces)
+
+    @cached_property
+    def is_watertight(self) -> bool:
+        """True for a non-empty, edge-manifold mesh without boundary."""
+        return self.n_faces > 0 and self.is_edge_manifold and self.boundary_edges.shape[0] == 0
+
+    @cached_property
+    def validation(self) -> "_validation.ValidationReport":
+        """The :func:`validate` report of this mesh (degenerate means exactly zero area)."""
+        return _validation.validate(self.vertices, self.faces)
 
     def replace(self, **changes) -> "Mesh":
         """A new, validated mesh with some fields replaced."""

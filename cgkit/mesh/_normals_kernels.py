@@ -1,0 +1,160 @@
+"""Numba kernels for face and vertex normals (no validation here; see normals.py).
+
+Every kernel forms edge vectors ``v_j - v_i`` of one face before anything
+else, so the arithmetic happens in the face's local frame: a mesh translated
+far from the origin loses nothing beyond the rounding of its stored
+coordinates.
+"""
+
+import math
+
+from .._numba import jit, pjit, prange
+
+# Weighting codes shared with normals.py.
+UNIFORM = 0
+AREA = 1
+ANGLE = 2
+
+
+@jit
+def _corner_angles3(ax, ay, az, bx, by, bz, cx, cy, cz, r):
+    """Interior angles at a, b, c of one triangle, atan2(|cross|, dot) form.
+
+    ``r`` is |(b - a) x (c - a)| (twice the area); every corner's cross product
+    has that length, so one square root serves all three corners.
+    """
+    abx, aby, abz = bx - ax, by - ay, bz - az
+    acx, acy, acz = cx - ax, cy - ay, cz - az
+    bcx, bcy, bcz = cx - bx, cy - by, cz - bz
+    d0 = abx * acx + aby * acy + abz * acz
+    d1 = -(abx * bcx + aby * bcy + abz * bcz)
+    d2 = acx * bcx + acy * bcy + acz * bcz
+    return math.atan2(r, d0), math.atan2(r, d1), math.atan2(r, d2)
+
+
+@pjit
+def face_normals_kernel(vertices, faces, normals, areas, valid):
+    """Unit normals (zero where the cross product is zero), areas and validity per face."""
+    for f in prange(faces.shape[0]):
+        i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
+        ux = vertices[i1, 0] - vertices[i0, 0]
+        uy = vertices[i1, 1] - vertices[i0, 1]
+        uz = vertices[i1, 2] - vertices[i0, 2]
+        wx = vertices[i2, 0] - vertices[i0, 0]
+        wy = vertices[i2, 1] - vertices[i0, 1]
+        wz = vertices[i2, 2] - vertices[i0, 2]
+        cx = uy * wz - uz * wy
+        cy = uz * wx - ux * wz
+        cz = ux * wy - uy * wx
+        r = math.sqrt(cx * cx + cy * cy + cz * cz)
+        areas[f] = 0.5 * r
+        if r > 0.0:
+            normals[f, 0] = cx / r
+            normals[f, 1] = cy / r
+            normals[f, 2] = cz / r
+            valid[f] = True
+        else:
+            normals[f, 0] = 0.0
+            normals[f, 1] = 0.0
+            normals[f, 2] = 0.0
+            valid[f] = False
+
+
+@pjit
+def corner_angles_kernel(vertices, faces, angles):
+    """Interior angle at each corner of each face, radians in [0, pi]."""
+    for f in prange(faces.shape[0]):
+        i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
+        ax, ay, az = vertices[i0, 0], vertices[i0, 1], vertices[i0, 2]
+        bx, by, bz = vertices[i1, 0], vertices[i1, 1], vertices[i1, 2]
+        qx, qy, qz = vertices[i2, 0], vertices[i2, 1], vertices[i2, 2]
+        ux, uy, uz = bx - ax, by - ay, bz - az
+        wx, wy, wz = qx - ax, qy - ay, qz - az
+        cx = uy * wz - uz * wy
+        cy = uz * wx - ux * wz
+        cz = ux * wy - uy * wx
+        r = math.sqrt(cx * cx + cy * cy + cz * cz)
+        a0, a1, a2 = _corner_angles3(ax, ay, az, bx, by, bz, qx, qy, qz, r)
+        angles[f, 0] = a0
+        angles[f, 1] = a1
+        angles[f, 2] = a2
+
+
+@pjit
+def vertex_normals_kernel(vertices, faces, weighting, acc, out, valid):
+    """Weighted sum of face normals scattered to vertices, then normalized.
+
+    ``out`` (N, 3) and ``acc`` (C - 1, N, 3) must be zero on entry. Face chunk
+    0 accumulates into ``out``, chunk ``c > 0`` into ``acc[c - 1]``, so the
+    parallel scatter has no races; the chunks are then summed per vertex and
+    normalized in place. ``valid[v]`` is False where the sum is exactly zero
+    (``out[v]`` stays 0).
+    """
+    n_faces = faces.shape[0]
+    n_chunks = acc.shape[0] + 1
+    for c in prange(n_chunks):
+        lo = c * n_faces // n_chunks
+        hi = (c + 1) * n_faces // n_chunks
+        a = out if c == 0 else acc[c - 1]
+        for f in range(lo, hi):
+            i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
+            ax, ay, az = vertices[i0, 0], vertices[i0, 1], vertices[i0, 2]
+            bx, by, bz = vertices[i1, 0], vertices[i1, 1], vertices[i1, 2]
+            qx, qy, qz = vertices[i2, 0], vertices[i2, 1], vertices[i2, 2]
+            ux, uy, uz = bx - ax, by - ay, bz - az
+            wx, wy, wz = qx - ax, qy - ay, qz - az
+            cx = uy * wz - uz * wy
+            cy = uz * wx - ux * wz
+            cz = ux * wy - uy * wx
+            if weighting == AREA:
+                # |cross| * unit normal is the cross product itself.
+                w0 = 1.0
+                w1 = 1.0
+                w2 = 1.0
+            else:
+                r = math.sqrt(cx * cx + cy * cy + cz * cz)
+                if r == 0.0:
+                    continue  # zero-area face: no normal, contributes nothing
+                s = 1.0 / r
+                if weighting == UNIFORM:
+                    w0 = 1.0
+                    w1 = 1.0
+                    w2 = 1.0
+                else:
+                    # Two atan2 calls; the third angle from the angle sum
+                    # (absolute error ~1e-16, all a weight needs).
+                    w0 = math.atan2(r, ux * wx + uy * wy + uz * wz)
+                    w1 = math.atan2(r, (ux * (ux - wx) + uy * (uy - wy) + uz * (uz - wz)))
+                    w2 = max(math.pi - w0 - w1, 0.0)
+                cx *= s
+                cy *= s
+                cz *= s
+            a[i0, 0] += w0 * cx
+            a[i0, 1] += w0 * cy
+            a[i0, 2] += w0 * cz
+            a[i1, 0] += w1 * cx
+            a[i1, 1] += w1 * cy
+            a[i1, 2] += w1 * cz
+            a[i2, 0] += w2 * cx
+            a[i2, 1] += w2 * cy
+            a[i2, 2] += w2 * cz
+    for v in prange(out.shape[0]):
+        sx = out[v, 0]
+        sy = out[v, 1]
+        sz = out[v, 2]
+        for c in range(n_chunks - 1):
+            sx += acc[c, v, 0]
+            sy += acc[c, v, 1]
+            sz += acc[c, v, 2]
+        r = math.sqrt(sx * sx + sy * sy + sz * sz)
+        if r > 0.0:
+            out[v, 0] = sx / r
+            out[v, 1] = sy / r
+            out[v, 2] = sz / r
+            valid[v] = True
+        else:
+            out[v, 0] = 0.0
+            out[v, 1] = 0.0
+            out[v, 2] = 0.0
+            valid[v] = False
+

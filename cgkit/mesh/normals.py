@@ -1,0 +1,200 @@
+"""Face normals, face areas, corner angles and weighted vertex normals.
+
+These are the building blocks of the course's shading frequencies: flat
+shading uses one normal per face, Gouraud and Phong shading one per vertex,
+inferred from the faces around it as the weighted average
+``N_v = sum_i w_i N_i / |sum_i w_i N_i|``.
+
+Conventions: faces are counter-clockwise seen from outside, so
+``(v1 - v0) x (v2 - v0)`` points outward. All arithmetic uses edge vectors
+of a face (its local frame), never absolute positions.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._numba import num_threads
+from .._validate import as_faces, as_points, check_choice
+from . import _normals_kernels as _k
+
+__all__ = ["face_normals", "face_areas", "corner_angles", "vertex_normals", "WEIGHTINGS"]
+
+#: Vertex-normal weightings accepted by :func:`vertex_normals`.
+WEIGHTINGS = ("uniform", "area", "angle")
+_CODES = {"uniform": _k.UNIFORM, "area": _k.AREA, "angle": _k.ANGLE}
+# Below this many faces one accumulator (a serial scatter) is cheaper than
+# allocating and reducing one per thread.
+_PARALLEL_MIN_FACES = 200_000
+
+
+def _mesh_arrays(vertices, faces):
+    v = as_points("vertices", np.reshape(vertices, (-1, 3)) if np.size(vertices) == 0 else vertices, 3)
+    f = as_faces("faces", faces, v.shape[0])
+    return v, f
+
+
+def face_normals(vertices, faces):
+    """Unit outward normal of every face.
+
+    Parameters
+    ----------
+    vertices : array_like, shape (N, 3)
+        Vertex positions.
+    faces : array_like, shape (F, 3)
+        Vertex indices per triangle, counter-clockwise from outside.
+
+    Returns
+    -------
+    normals : ndarray, shape (F, 3), float64
+        ``(v1 - v0) x (v2 - v0) / |(v1 - v0) x (v2 - v0)|``; zero for faces
+        whose cross product is exactly zero (zero-area faces).
+    valid : ndarray, shape (F,), bool
+        False for the zero-area faces.
+
+    Raises
+    ------
+    ValueError, TypeError
+        On wrong shapes, non-finite vertices or out-of-range indices.
+
+    Notes
+    -----
+    Same formula and zero fallback as ``igl.per_face_normals``.
+
+    Examples
+    --------
+    >>> n, ok = face_normals([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
+    >>> n, ok
+    (array([[0., 0., 1.]]), array([ True]))
+    """
+    v, f = _mesh_arrays(vertices, faces)
+    normals = np.empty((f.shape[0], 3))
+    areas = np.empty(f.shape[0])
+    valid = np.empty(f.shape[0], dtype=bool)
+    if f.shape[0]:
+        _k.face_normals_kernel(v, f, normals, areas, valid)
+    return normals, valid
+
+
+def face_areas(vertices, faces):
+    """Area of every face, ``|(v1 - v0) x (v2 - v0)| / 2``.
+
+    Parameters
+    ----------
+    vertices : array_like, shape (N, 3)
+        Vertex positions.
+    faces : array_like, shape (F, 3)
+        Vertex indices per triangle.
+
+    Returns
+    -------
+    ndarray, shape (F,), float64
+        Non-negative areas (0 for degenerate faces).
+
+    Examples
+    --------
+    >>> face_areas([[0, 0, 0], [2, 0, 0], [0, 1, 0]], [[0, 1, 2]])
+    array([1.])
+    """
+    v, f = _mesh_arrays(vertices, faces)
+    normals = np.empty((f.shape[0], 3))
+    areas = np.empty(f.shape[0])
+    valid = np.empty(f.shape[0], dtype=bool)
+    if f.shape[0]:
+        _k.face_normals_kernel(v, f, normals, areas, valid)
+    return areas
+
+
+def corner_angles(vertices, faces):
+    """Interior angle of every face at each of its three corners.
+
+    Parameters
+    ----------
+    vertices : array_like, shape (N, 3)
+        Vertex positions.
+    faces : array_like, shape (F, 3)
+        Vertex indices per triangle.
+
+    Returns
+    -------
+    ndarray, shape (F, 3), float64
+        ``angles[f, j]`` is the angle at vertex ``faces[f, j]``, in [0, pi].
+
+    Notes
+    -----
+    ``theta = atan2(|a x b|, a . b)`` for the two edge vectors ``a``, ``b``
+    leaving the corner. Unlike ``acos(a . b / (|a| |b|))`` or the law of
+    cosines (libigl's ``internal_angles``), this stays accurate for angles
+    near 0 and pi (slivers) and never returns NaN: a corner with a
+    zero-length edge gets angle 0, a collinear triangle gets 0, 0 and pi.
+
+    Examples
+    --------
+    >>> np.round(corner_angles([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]]) / np.pi, 12)
+    array([[0.5 , 0.25, 0.25]])
+    """
+    v, f = _mesh_arrays(vertices, faces)
+    angles = np.empty((f.shape[0], 3))
+    if f.shape[0]:
+        _k.corner_angles_kernel(v, f, angles)
+    return angles
+
+
+def vertex_normals(vertices, faces, *, weighting: str = "angle"):
+    """Unit vertex normals as the weighted average of the surrounding face normals.
+
+    Parameters
+    ----------
+    vertices : array_like, shape (N, 3)
+        Vertex positions.
+    faces : array_like, shape (F, 3)
+        Vertex indices per triangle, counter-clockwise from outside.
+    weighting : {'uniform', 'area', 'angle'}
+        Weight ``w_i`` of face ``i`` at the vertex: 1, the face area, or the
+        face's interior angle at the vertex (the default; also trimesh's
+        default, while libigl's default is 'area').
+
+    Returns
+    -------
+    normals : ndarray, shape (N, 3), float64
+        ``N_v = sum_i w_i N_i / |sum_i w_i N_i|`` over the faces ``i`` around
+        ``v``; zero where the sum is zero.
+    valid : ndarray, shape (N,), bool
+        False where the normal is undefined: isolated vertices, vertices
+        whose faces all have zero area, and exact cancellations.
+
+    Raises
+    ------
+    ValueError, TypeError
+        On wrong shapes, non-finite vertices, out-of-range indices or an
+        unknown ``weighting``.
+
+    Notes
+    -----
+    ``N_i`` is the unit face normal of :func:`face_normals`. Zero-area faces
+    have no normal and contribute nothing under every weighting (libigl gives
+    NaN for a vertex with no other face, and its angle weighting gives NaN
+    next to a zero-length edge; here such vertices get 0 and ``valid`` False).
+    The scatter runs in a numba kernel, in parallel over chunks of faces with
+    one accumulator per chunk above ~200k faces, so the last bit of the
+    result can depend on the thread count.
+
+    Examples
+    --------
+    >>> v = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [9, 9, 9]]
+    >>> n, ok = vertex_normals(v, [[0, 1, 2]], weighting="area")
+    >>> n[0], ok
+    (array([0., 0., 1.]), array([ True,  True,  True, False]))
+    """
+    v, f = _mesh_arrays(vertices, faces)
+    code = _CODES[check_choice("weighting", weighting, WEIGHTINGS)]
+    n = v.shape[0]
+    out = np.zeros((n, 3))
+    valid = np.zeros(n, dtype=bool)
+    if f.shape[0] == 0 or n == 0:
+        return out, valid
+    chunks = max(1, min(num_threads(), f.shape[0] // (_PARALLEL_MIN_FACES // 2))) \
+        if f.shape[0] >= _PARALLEL_MIN_FACES else 1
+    acc = np.zeros((chunks - 1, n, 3))
+    _k.vertex_normals_kernel(v, f, code, acc, out, valid)
+    return out, valid
