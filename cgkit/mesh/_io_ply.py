@@ -61,6 +61,14 @@ def _read_binary(data, pos, count, props, endian, name, elem):
             raise PlyError(f"{name}: file is truncated in element {elem!r}")
         rec = np.frombuffer(data, dtype=dt, count=count, offset=pos)
         return {p: rec[p].astype(np.float64 if kind[0] == "f" else np.int64) for p, kind, _, _ in props}, pos + need
+    if len(props) == 1:
+        # Fast path: all faces triangles (checked after the structured read).
+        p, _, ct, it = props[0]
+        dt = np.dtype([("n", endian + ct), ("i", endian + it, (3,))])
+        if pos + dt.itemsize * count <= len(data):
+            rec = np.frombuffer(data, dtype=dt, count=count, offset=pos)
+            if count == 0 or (rec["n"] == 3).all():
+                return {p: rec["i"].astype(np.int64)}, pos + dt.itemsize * count
     out = {p: [] for p, _, _, _ in props}
     for _ in range(count):
         for p, kind, ct, it in props:
@@ -104,6 +112,8 @@ def _read_ascii(tokens, pos, count, props, name, elem):
 
 
 def _faces(lists, triangulate, name):
+    if isinstance(lists, np.ndarray):
+        return lists.reshape(-1, 3)
     sizes = np.array([len(f) for f in lists], dtype=np.int64)
     if sizes.size and sizes.min() < 3:
         raise PlyError(f"{name}: a face has fewer than 3 vertices")
