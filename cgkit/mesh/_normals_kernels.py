@@ -15,6 +15,12 @@ UNIFORM = 0
 AREA = 1
 ANGLE = 2
 
+#: A face is degenerate when |e1 x e2| <= DEGENERATE_SINE * |e1| |e2|: its cross
+#: product is then no larger than its own rounding error (about eps |e1| |e2|),
+#: so it has no meaningful normal. Exactly zero-area faces are the extreme case.
+DEGENERATE_SINE = 16.0 * 2.220446049250313e-16
+_SINE2 = DEGENERATE_SINE * DEGENERATE_SINE
+
 
 @jit
 def _corner_angles3(ax, ay, az, bx, by, bz, cx, cy, cz, r):
@@ -34,7 +40,7 @@ def _corner_angles3(ax, ay, az, bx, by, bz, cx, cy, cz, r):
 
 @pjit
 def face_normals_kernel(vertices, faces, normals, areas, valid):
-    """Unit normals (zero where the cross product is zero), areas and validity per face."""
+    """Unit normals (zero for degenerate faces), areas and validity per face."""
     for f in prange(faces.shape[0]):
         i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
         ux = vertices[i1, 0] - vertices[i0, 0]
@@ -46,9 +52,10 @@ def face_normals_kernel(vertices, faces, normals, areas, valid):
         cx = uy * wz - uz * wy
         cy = uz * wx - ux * wz
         cz = ux * wy - uy * wx
-        r = math.sqrt(cx * cx + cy * cy + cz * cz)
+        r2 = cx * cx + cy * cy + cz * cz
+        r = math.sqrt(r2)
         areas[f] = 0.5 * r
-        if r > 0.0:
+        if r2 > _SINE2 * (ux * ux + uy * uy + uz * uz) * (wx * wx + wy * wy + wz * wz):
             normals[f, 0] = cx / r
             normals[f, 1] = cy / r
             normals[f, 2] = cz / r
@@ -106,15 +113,16 @@ def vertex_normals_kernel(vertices, faces, weighting, acc, out, valid):
             cx = uy * wz - uz * wy
             cy = uz * wx - ux * wz
             cz = ux * wy - uy * wx
+            r2 = cx * cx + cy * cy + cz * cz
+            if r2 <= _SINE2 * (ux * ux + uy * uy + uz * uz) * (wx * wx + wy * wy + wz * wz):
+                continue  # degenerate face: no normal, contributes nothing
             if weighting == AREA:
                 # |cross| * unit normal is the cross product itself.
                 w0 = 1.0
                 w1 = 1.0
                 w2 = 1.0
             else:
-                r = math.sqrt(cx * cx + cy * cy + cz * cz)
-                if r == 0.0:
-                    continue  # zero-area face: no normal, contributes nothing
+                r = math.sqrt(r2)
                 s = 1.0 / r
                 if weighting == UNIFORM:
                     w0 = 1.0

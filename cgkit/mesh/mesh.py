@@ -150,12 +150,12 @@ class Mesh:
 
     @cached_property
     def face_normals(self) -> np.ndarray:
-        """(F, 3) unit face normals, zero for zero-area faces (:func:`face_normals`)."""
+        """(F, 3) unit face normals, zero for degenerate faces (:func:`face_normals`)."""
         return self._face_normals_valid[0]
 
     @cached_property
     def face_valid(self) -> np.ndarray:
-        """(F,) bool, False for zero-area faces."""
+        """(F,) bool, False for degenerate (zero-area to rounding) faces."""
         return self._face_normals_valid[1]
 
     @cached_property
@@ -184,7 +184,7 @@ class Mesh:
 
     @cached_property
     def vertex_normals_valid(self) -> np.ndarray:
-        """(N,) bool, False for isolated vertices and vertices with only zero-area faces."""
+        """(N,) bool, False for isolated vertices and vertices with only degenerate faces."""
         return self._vertex_normals_valid[1]
 
     # -- derived topology ---------------------------------------------------

@@ -8,6 +8,13 @@ inferred from the faces around it as the weighted average
 Conventions: faces are counter-clockwise seen from outside, so
 ``(v1 - v0) x (v2 - v0)`` points outward. All arithmetic uses edge vectors
 of a face (its local frame), never absolute positions.
+
+A face is *degenerate* when ``|e1 x e2| <= DEGENERATE_SINE |e1| |e2|`` with
+``e1 = v1 - v0``, ``e2 = v2 - v0`` and ``DEGENERATE_SINE = 16 eps``: its
+cross product is then no larger than its own rounding error, so it has no
+meaningful normal (exactly zero-area faces and repeated indices included).
+Degenerate faces get a zero normal, ``valid`` False, and contribute nothing to
+vertex normals.
 """
 
 from __future__ import annotations
@@ -18,7 +25,10 @@ from .._numba import num_threads
 from .._validate import as_faces, as_points, check_choice
 from . import _normals_kernels as _k
 
-__all__ = ["face_normals", "face_areas", "corner_angles", "vertex_normals", "WEIGHTINGS"]
+__all__ = ["face_normals", "face_areas", "corner_angles", "vertex_normals", "WEIGHTINGS",
+           "DEGENERATE_SINE"]
+
+DEGENERATE_SINE = _k.DEGENERATE_SINE
 
 #: Vertex-normal weightings accepted by :func:`vertex_normals`.
 WEIGHTINGS = ("uniform", "area", "angle")
@@ -47,10 +57,10 @@ def face_normals(vertices, faces):
     Returns
     -------
     normals : ndarray, shape (F, 3), float64
-        ``(v1 - v0) x (v2 - v0) / |(v1 - v0) x (v2 - v0)|``; zero for faces
-        whose cross product is exactly zero (zero-area faces).
+        ``(v1 - v0) x (v2 - v0) / |(v1 - v0) x (v2 - v0)|``; zero for
+        degenerate faces (see the module notes).
     valid : ndarray, shape (F,), bool
-        False for the zero-area faces.
+        False for the degenerate faces.
 
     Raises
     ------
@@ -59,7 +69,9 @@ def face_normals(vertices, faces):
 
     Notes
     -----
-    Same formula and zero fallback as ``igl.per_face_normals``.
+    Same formula and zero fallback as ``igl.per_face_normals``, which however
+    only zeroes exactly zero cross products and returns a rounding-noise
+    direction for numerically degenerate faces.
 
     Examples
     --------
@@ -161,7 +173,7 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
         ``v``; zero where the sum is zero.
     valid : ndarray, shape (N,), bool
         False where the normal is undefined: isolated vertices, vertices
-        whose faces all have zero area, and exact cancellations.
+        whose faces are all degenerate, and exact cancellations.
 
     Raises
     ------
@@ -171,10 +183,11 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
 
     Notes
     -----
-    ``N_i`` is the unit face normal of :func:`face_normals`. Zero-area faces
+    ``N_i`` is the unit face normal of :func:`face_normals`. Degenerate faces
     have no normal and contribute nothing under every weighting (libigl gives
     NaN for a vertex with no other face, and its angle weighting gives NaN
     next to a zero-length edge; here such vertices get 0 and ``valid`` False).
+    Angles are ``atan2(|e1 x e2|, e1 . e2)`` (see :func:`corner_angles`).
     The scatter runs in a numba kernel, in parallel over chunks of faces with
     one accumulator per chunk above ~200k faces, so the last bit of the
     result can depend on the thread count.

@@ -199,7 +199,7 @@ def remove_faces(mesh, face_ids):
 
 
 def remove_degenerate_faces(mesh, *, area_tolerance: float = 0.0):
-    """Remove faces with area ``<= area_tolerance`` (default: exactly zero area).
+    """Remove degenerate faces: no normal (zero area to rounding) or area ``<= area_tolerance``.
 
     Returns
     -------
@@ -208,7 +208,7 @@ def remove_degenerate_faces(mesh, *, area_tolerance: float = 0.0):
     """
     _check_mesh(mesh)
     tol = as_scalar("area_tolerance", area_tolerance, lo=0.0)
-    return remove_faces(mesh, np.flatnonzero(mesh.face_areas <= tol))
+    return remove_faces(mesh, np.flatnonzero(~mesh.face_valid | (mesh.face_areas <= tol)))
 
 
 def remove_duplicate_faces(mesh):

@@ -13,6 +13,7 @@ import numpy as np
 from .._validate import as_faces, as_points, as_scalar
 from .boundary import boundary_loops
 from .manifold import inconsistent_edges, non_manifold_edges, non_manifold_vertices
+from .normals import face_areas, face_normals
 
 __all__ = ["ValidationReport", "validate", "duplicate_faces"]
 
@@ -34,8 +35,9 @@ class ValidationReport:
     nonfinite_vertices : ndarray, shape (K,), int64
         Vertices with a NaN or infinite coordinate.
     degenerate_faces : ndarray, shape (K,), int64
-        Faces with area ``<= area_tolerance`` (zero area, including repeated
-        indices), among faces in range on finite vertices.
+        Faces without a normal (zero area to rounding, repeated indices; see
+        :mod:`cgkit.mesh.normals`) or with area ``<= area_tolerance``, among
+        faces in range on finite vertices.
     duplicate_faces : ndarray, shape (K,), int64
         Faces over the same three vertices as an earlier face (in any order or
         winding); the first occurrence is not listed.
@@ -139,8 +141,8 @@ def validate(vertices, faces, *, area_tolerance: float = 0.0) -> ValidationRepor
     faces : array_like, shape (F, 3)
         Integer vertex indices; may be out of range (reported).
     area_tolerance : float
-        Faces with area at or below this are degenerate (default 0: exactly
-        zero area).
+        Faces with area at or below this are degenerate too (default 0: only
+        faces without a normal).
 
     Returns
     -------
@@ -175,9 +177,12 @@ def validate(vertices, faces, *, area_tolerance: float = 0.0) -> ValidationRepor
     ids = np.flatnonzero(ok)[on_finite]
     g = fin[on_finite]
     if g.shape[0]:
-        p0 = v[g[:, 0]]
-        area = 0.5 * np.linalg.norm(np.cross(v[g[:, 1]] - p0, v[g[:, 2]] - p0), axis=1)
-        degenerate = ids[area <= tol]
+        used = np.unique(g)
+        remap = np.zeros(n, np.int64)
+        remap[used] = np.arange(used.size)
+        sub_v, sub_f = v[used], remap[g]
+        _, face_ok = face_normals(sub_v, sub_f)
+        degenerate = ids[~face_ok | (face_areas(sub_v, sub_f) <= tol)]
     else:
         degenerate = _empty()
 

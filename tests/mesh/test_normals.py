@@ -1,0 +1,313 @@
+import igl
+import numpy as np
+import pytest
+import trimesh
+from hypothesis import given, settings, strategies as st
+
+from cgkit.mesh import Mesh, corner_angles, face_areas, face_normals, vertex_normals
+from cgkit.mesh import normals as normals_module
+from tests.mesh._mesh_cases import PYVISTA_NEEDS_NETWORK, PYVISTA_OFFLINE, generated, icosphere, pyvista_mesh
+
+IGL_WEIGHTING = {
+    "uniform": igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_UNIFORM,
+    "area": igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_AREA,
+    "angle": igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_ANGLE,
+}
+GENERATED = generated()
+GEN_IDS = [g[0] for g in GENERATED]
+
+
+def _pyvista_or_skip(name):
+    try:
+        return pyvista_mesh(name)
+    except Exception as exc:  # pragma: no cover - depends on the installed wheel
+        pytest.skip(f"pyvista example {name!r} does not load offline: {exc}")
+
+
+def _unit(c):
+    n = np.linalg.norm(c, axis=1, keepdims=True)
+    return np.divide(c, n, out=np.zeros_like(c), where=n > 0)
+
+
+def _ill_conditioned_faces(v, f):
+    """Faces whose normal the stored coordinates do not determine to 1e-10.
+
+    The cross product taken at each of the three corners must agree; where it
+    does not (pole slivers of the globe example, whose coordinates are ~6e9 m
+    with edges at the rounding level), libigl, trimesh and cgkit each return a
+    different rounding-noise direction (or, for cgkit, none), so vertices on
+    such faces are left out of the comparison. Only the globe has any (70 of
+    980 faces).
+    """
+    p = v[f]
+    n0 = _unit(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]))
+    n1 = _unit(np.cross(p[:, 2] - p[:, 1], p[:, 0] - p[:, 1]))
+    n2 = _unit(np.cross(p[:, 0] - p[:, 2], p[:, 1] - p[:, 2]))
+    return (np.abs(n0 - n1).max(axis=1) > 1e-10) | (np.abs(n0 - n2).max(axis=1) > 1e-10)
+
+
+def _comparable(v, f):
+    skip = np.zeros(len(v), dtype=bool)
+    skip[f[_ill_conditioned_faces(v, f)].ravel()] = True
+    assert skip.sum() <= 0.25 * len(v)
+    return ~skip
+
+
+def _check_against_igl(v, f, weighting):
+    ours, valid = vertex_normals(v, f, weighting=weighting)
+    ref = igl.per_vertex_normals(v, f, IGL_WEIGHTING[weighting])
+    ref_ok = np.isfinite(ref).all(axis=1)
+    skip = ~_comparable(v, f)
+    # libigl returns NaN where cgkit reports no normal (isolated vertices,
+    # vertices on zero-area faces only).
+    assert not valid[~ref_ok].any()
+    np.testing.assert_array_equal(valid[~skip], ref_ok[~skip])
+    cmp = valid & ~skip
+    np.testing.assert_allclose(ours[cmp], ref[cmp], rtol=0, atol=1e-12)
+    assert np.all(ours[~valid] == 0)
+
+
+# -- cross-checks -------------------------------------------------------------
+
+@pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
+@pytest.mark.parametrize("case", GENERATED, ids=GEN_IDS)
+def test_vertex_normals_matches_igl(case, weighting):
+    _, v, f = case
+    _check_against_igl(v, f, weighting)
+
+
+@pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
+@pytest.mark.parametrize("name", PYVISTA_OFFLINE)
+def test_vertex_normals_matches_igl_on_pyvista_examples(name, weighting):
+    v, f = _pyvista_or_skip(name)
+    _check_against_igl(v, f, weighting)
+
+
+@pytest.mark.parametrize("name", PYVISTA_NEEDS_NETWORK)
+def test_vertex_normals_on_downloaded_pyvista_examples(name):
+    pytest.skip(f"pyvista's {name!r} is a download_* dataset: it needs the network, which tests must not use")
+
+
+@pytest.mark.parametrize("case", GENERATED, ids=GEN_IDS)
+def test_vertex_normals_matches_trimesh(case):
+    _, v, f = case
+    ours, valid = vertex_normals(v, f, weighting="angle")
+    ref = trimesh.Trimesh(v, f, process=False).vertex_normals
+    assert valid.all()
+    np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", PYVISTA_OFFLINE)
+def test_vertex_normals_matches_trimesh_on_pyvista_examples(name):
+    v, f = _pyvista_or_skip(name)
+    ours, valid = vertex_normals(v, f, weighting="angle")
+    ref = trimesh.Trimesh(v, f, process=False).vertex_normals
+    cmp = valid & _comparable(v, f)
+    np.testing.assert_allclose(ours[cmp], ref[cmp], rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("case", GENERATED, ids=GEN_IDS)
+def test_face_normals_and_areas_match_igl(case):
+    _, v, f = case
+    n, ok = face_normals(v, f)
+    assert ok.all()
+    np.testing.assert_allclose(n, igl.per_face_normals(v, f), rtol=0, atol=1e-14)
+    np.testing.assert_allclose(face_areas(v, f), 0.5 * igl.doublearea(v, f), rtol=1e-13, atol=0)
+
+
+@pytest.mark.parametrize("case", GENERATED, ids=GEN_IDS)
+def test_corner_angles_matches_igl(case):
+    _, v, f = case
+    np.testing.assert_allclose(corner_angles(v, f), igl.internal_angles(v, f), rtol=0, atol=1e-12)
+
+
+def test_parallel_chunks_match_serial(monkeypatch):
+    v, f = icosphere(3)
+    serial = {w: vertex_normals(v, f, weighting=w)[0] for w in IGL_WEIGHTING}
+    monkeypatch.setattr(normals_module, "_PARALLEL_MIN_FACES", 64)
+    monkeypatch.setattr(normals_module, "num_threads", lambda: 3)  # three chunks, whatever the machine
+    for w, ref in serial.items():
+        np.testing.assert_allclose(vertex_normals(v, f, weighting=w)[0], ref, rtol=0, atol=1e-15)
+
+
+# -- hard cases -----------------------------------------------------------------
+
+def test_zero_area_faces_contribute_nothing():
+    v, f = icosphere(1)
+    n0 = len(v)
+    # a collinear triangle on existing vertices, one with a repeated index, one on a new coincident pair
+    extra_v = np.vstack([v, v[0], v[0] + (v[1] - v[0]) * 0.5])
+    bad = np.array([[0, 1, n0 + 1], [2, 2, 3], [0, n0, 5]])
+    f2 = np.vstack([f, bad])
+    for w in IGL_WEIGHTING:
+        ref, _ = vertex_normals(v, f, weighting=w)
+        got, valid = vertex_normals(extra_v, f2, weighting=w)
+        assert np.isfinite(got).all()
+        np.testing.assert_array_equal(got[:n0], ref)
+        # the extra vertices only touch zero-area faces: no normal
+        np.testing.assert_array_equal(valid[n0:], [False, False])
+        np.testing.assert_array_equal(got[n0:], 0.0)
+    fn, ok = face_normals(extra_v, f2)
+    np.testing.assert_array_equal(ok[-3:], False)
+    np.testing.assert_array_equal(fn[-3:], 0.0)
+    assert np.all(face_areas(extra_v, f2)[-3:] == 0.0)
+
+
+def test_numerically_degenerate_face_has_no_normal():
+    # |e1 x e2| / (|e1| |e2|) ~ 5e-18: below the cross product's rounding error
+    v = np.array([[0, 0, 0], [1, 0, 0], [2, 1e-17, 0], [0, 1, 0]], float)
+    f = np.array([[0, 1, 2], [0, 1, 3]])
+    n, ok = face_normals(v, f)
+    np.testing.assert_array_equal(ok, [False, True])
+    np.testing.assert_array_equal(n[0], 0.0)
+    vn, valid = vertex_normals(v, f, weighting="uniform")
+    np.testing.assert_array_equal(valid, [True, True, False, True])
+    np.testing.assert_array_equal(vn[[0, 1, 3]], [[0, 0, 1]] * 3)
+
+
+def test_igl_gives_nan_where_cgkit_flags_invalid():
+    # Documents the peer: libigl leaves NaN for isolated vertices and, with
+    # angle weighting, next to a zero-length edge; cgkit gives 0 and valid=False.
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [5, 5, 5], [1, 0, 0]], float)
+    f = np.array([[0, 1, 2], [0, 1, 4]])
+    ref = igl.per_vertex_normals(v, f, IGL_WEIGHTING["angle"])
+    assert np.isnan(ref[1]).all() and np.isnan(ref[3]).all()
+    n, valid = vertex_normals(v, f, weighting="angle")
+    np.testing.assert_array_equal(n[:3], [[0, 0, 1]] * 3)
+    np.testing.assert_array_equal(valid, [True, True, True, False, False])
+    np.testing.assert_array_equal(n[3:], 0.0)
+
+
+def test_isolated_vertices_get_zero_normal_and_invalid():
+    v, f = icosphere(1)
+    v = np.vstack([v, [[3.0, 3.0, 3.0], [4.0, 0.0, 0.0]]])
+    for w in IGL_WEIGHTING:
+        n, valid = vertex_normals(v, f, weighting=w)
+        assert valid[:-2].all() and not valid[-2:].any()
+        np.testing.assert_array_equal(n[-2:], 0.0)
+        np.testing.assert_allclose(np.linalg.norm(n[:-2], axis=1), 1.0, atol=1e-15)
+
+
+@pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
+def test_translation_by_1e8_keeps_normals(weighting):
+    v, f = icosphere(2)
+    v = np.round(v * 2.0**20) / 2.0**20  # dyadic: v + 1e8 is stored exactly
+    far = v + 1e8
+    np.testing.assert_array_equal(far - 1e8, v)
+    ref, _ = vertex_normals(v, f, weighting=weighting)
+    got, valid = vertex_normals(far, f, weighting=weighting)
+    assert valid.all()
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(face_normals(far, f)[0], face_normals(v, f)[0], rtol=0, atol=1e-9)
+
+
+def test_translation_by_1e8_uses_stored_geometry_only():
+    # Without dyadic coordinates the shift rounds the vertices; the normals must
+    # then equal those of the rounded geometry moved back, i.e. no absolute
+    # positions enter the arithmetic.
+    v, f = icosphere(2)
+    far = v + 1e8
+    back = far - 1e8
+    np.testing.assert_allclose(vertex_normals(far, f)[0], vertex_normals(back, f)[0], rtol=0, atol=1e-9)
+
+
+def test_sliver_angles_near_zero_and_pi():
+    eps = 1e-9
+    # angle ~eps at vertex 0 (thin needle), and a flat cap with angle ~pi at vertex 4
+    v = np.array([[0, 0, 0], [1, 0, 0], [1, eps, 0], [-1, 0, 0], [0, eps, 0]], float)
+    f = np.array([[0, 1, 2], [3, 1, 4]])
+    a = corner_angles(v, f)
+    np.testing.assert_allclose(a[0, 0], np.arctan(eps), rtol=1e-12)
+    np.testing.assert_allclose(a[0, 1], np.pi / 2, rtol=1e-15)
+    np.testing.assert_allclose(a[1, 2], np.pi - 2 * np.arctan(eps), rtol=1e-15)
+    np.testing.assert_allclose(a[1, :2], np.arctan(eps), rtol=1e-12)
+    np.testing.assert_allclose(a.sum(axis=1), np.pi, rtol=1e-15)
+    for w in IGL_WEIGHTING:
+        n, valid = vertex_normals(v, f, weighting=w)
+        assert valid.all()
+        np.testing.assert_allclose(n, [[0, 0, 1]] * 5, atol=1e-15)
+
+
+def test_weightings_on_a_hand_computed_fan():
+    # Vertex 0 at the apex of two faces: a unit right triangle in z=0 (area 1/2,
+    # angle pi/2 at 0) and a triangle in x=0 (area 1, angle pi/4 at 0).
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, -2], [0, 2, -2]], float)
+    f = np.array([[0, 1, 2], [0, 3, 4]])
+    n1 = np.array([0, 0, 1.0])
+    n2 = face_normals(v, f)[0][1]
+    np.testing.assert_allclose(n2, [1, 0, 0], atol=1e-15)
+    expect = {"uniform": n1 + n2, "area": 0.5 * n1 + 2.0 * n2, "angle": np.pi / 2 * n1 + np.pi / 4 * n2}
+    for w, s in expect.items():
+        np.testing.assert_allclose(vertex_normals(v, f, weighting=w)[0][0], s / np.linalg.norm(s), atol=1e-15)
+
+
+# -- properties ------------------------------------------------------------------
+
+rotations = st.tuples(*[st.floats(-np.pi, np.pi)] * 3)
+
+
+def _rot(a, b, c):
+    rx = np.array([[1, 0, 0], [0, np.cos(a), -np.sin(a)], [0, np.sin(a), np.cos(a)]])
+    ry = np.array([[np.cos(b), 0, np.sin(b)], [0, 1, 0], [-np.sin(b), 0, np.cos(b)]])
+    rz = np.array([[np.cos(c), -np.sin(c), 0], [np.sin(c), np.cos(c), 0], [0, 0, 1]])
+    return rz @ ry @ rx
+
+
+@settings(deadline=None, max_examples=25)
+@given(rotations, st.floats(1e-3, 1e3), st.sampled_from(["uniform", "area", "angle"]), st.integers(0, 2**31))
+def test_vertex_normals_rotate_with_the_mesh_and_ignore_scale_and_face_order(angles, scale, weighting, seed):
+    v, f = icosphere(1)
+    v = v * [1.0, 0.7, 1.3]
+    r = _rot(*angles)
+    ref, _ = vertex_normals(v, f, weighting=weighting)
+    perm = np.random.default_rng(seed).permutation(len(f))
+    got, valid = vertex_normals(scale * v @ r.T, f[perm], weighting=weighting)
+    assert valid.all()
+    np.testing.assert_allclose(got, ref @ r.T, atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(got, axis=1), 1.0, atol=1e-14)
+
+
+# -- empty inputs and rejections -----------------------------------------------
+
+def test_empty_inputs_give_shaped_outputs():
+    n, valid = vertex_normals(np.zeros((4, 3)), np.zeros((0, 3), int))
+    assert n.shape == (4, 3) and valid.shape == (4,) and not valid.any() and not n.any()
+    n, valid = vertex_normals(np.zeros((0, 3)), np.zeros((0, 3), int))
+    assert n.shape == (0, 3) and valid.shape == (0,)
+    fn, ok = face_normals([], [])
+    assert fn.shape == (0, 3) and ok.shape == (0,)
+    assert face_areas([], []).shape == (0,)
+    assert corner_angles([], []).shape == (0, 3)
+
+
+def test_vertex_normals_rejects_unknown_weighting():
+    v, f = icosphere(0)
+    with pytest.raises(ValueError, match="weighting"):
+        vertex_normals(v, f, weighting="cotangent")
+
+
+@pytest.mark.parametrize("fn", [vertex_normals, face_normals, face_areas, corner_angles])
+def test_normals_reject_bad_faces_and_vertices(fn):
+    v, f = icosphere(0)
+    with pytest.raises(ValueError, match="faces"):
+        fn(v, f[:, :2])
+    with pytest.raises(ValueError, match="faces"):
+        fn(v, f + len(v))
+    with pytest.raises(TypeError, match="faces"):
+        fn(v, f + 0.5)
+    bad = v.copy()
+    bad[3, 1] = np.nan
+    with pytest.raises(ValueError, match="vertices"):
+        fn(bad, f)
+    with pytest.raises(ValueError, match="vertices"):
+        fn(v[:, :2], f)
+
+
+def test_mesh_normal_properties_use_the_functions():
+    v, f = icosphere(1)
+    m = Mesh(v, f)
+    np.testing.assert_array_equal(m.vertex_normals, vertex_normals(v, f, weighting="angle")[0])
+    np.testing.assert_array_equal(m.face_normals, face_normals(v, f)[0])
+    np.testing.assert_array_equal(m.face_areas, face_areas(v, f))
+    assert m.vertex_normals is m.vertex_normals
+    assert not m.vertex_normals.flags.writeable
