@@ -67,6 +67,18 @@ def _format(path, file_format, argname):
 def _parse_stl(data, name):
     import trimesh
 
+    # trimesh reads truncated STL files without complaint; check the size first.
+    is_ascii = data[:5].lower() == b"solid" and b"facet" in data[:1000]
+    if is_ascii:
+        if b"endsolid" not in data[-1000:]:
+            raise ValueError(f"{name}: ASCII STL is truncated (no 'endsolid')")
+    else:
+        if len(data) < 84:
+            raise ValueError(f"{name}: binary STL is truncated (shorter than its 84-byte header)")
+        count = int(np.frombuffer(data, "<u4", 1, 80)[0])
+        if len(data) < 84 + 50 * count:
+            raise ValueError(f"{name}: binary STL is truncated ({count} triangles need "
+                             f"{84 + 50 * count} bytes; the file has {len(data)})")
     try:
         tm = trimesh.load(_io.BytesIO(data), file_type="stl", process=False, force="mesh")
     except Exception as exc:  # trimesh raises assorted types for bad files; re-raise with the name
