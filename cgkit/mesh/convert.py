@@ -113,8 +113,10 @@ def from_trimesh(tm):
     Returns
     -------
     Mesh
-        Normals only if the Trimesh carries vertex normals of its own (given
-        or loaded; trimesh's lazily computed ones are not taken), uv from
+        Normals only if the Trimesh holds vertex normals (given, loaded, or
+        already computed and cached by trimesh; a Trimesh whose normals were
+        never asked for gives ``normals=None`` rather than triggering trimesh's
+        own computation), uv from
         ``TextureVisuals``, colors from ``cgkit_colors`` or else 8-bit
         vertex colors / 255, tangents from ``cgkit_tangents``.
     """
