@@ -8,6 +8,8 @@ coordinates.
 
 import math
 
+import numpy as np
+
 from .._numba import jit, pjit, prange
 
 # Weighting codes shared with normals.py.
@@ -38,10 +40,10 @@ def _corner_angles3(ax, ay, az, bx, by, bz, cx, cy, cz, r):
     return math.atan2(r, d0), math.atan2(r, d1), math.atan2(r, d2)
 
 
-@pjit
+@jit
 def face_normals_kernel(vertices, faces, normals, areas, valid):
     """Unit normals (zero for degenerate faces), areas and validity per face."""
-    for f in prange(faces.shape[0]):
+    for f in range(faces.shape[0]):
         i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
         ux = vertices[i1, 0] - vertices[i0, 0]
         uy = vertices[i1, 1] - vertices[i0, 1]
@@ -67,10 +69,10 @@ def face_normals_kernel(vertices, faces, normals, areas, valid):
             valid[f] = False
 
 
-@pjit
+@jit
 def corner_angles_kernel(vertices, faces, angles):
     """Interior angle at each corner of each face, radians in [0, pi]."""
-    for f in prange(faces.shape[0]):
+    for f in range(faces.shape[0]):
         i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
         ax, ay, az = vertices[i0, 0], vertices[i0, 1], vertices[i0, 2]
         bx, by, bz = vertices[i1, 0], vertices[i1, 1], vertices[i1, 2]
@@ -87,82 +89,108 @@ def corner_angles_kernel(vertices, faces, angles):
         angles[f, 2] = a2
 
 
+@jit
+def _scatter_faces(vertices, faces, weighting, lo, hi, a):
+    """Add the weighted normals of faces ``lo:hi`` to their vertices' rows of ``a``."""
+    for f in range(lo, hi):
+        i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
+        ax, ay, az = vertices[i0, 0], vertices[i0, 1], vertices[i0, 2]
+        ux = vertices[i1, 0] - ax
+        uy = vertices[i1, 1] - ay
+        uz = vertices[i1, 2] - az
+        wx = vertices[i2, 0] - ax
+        wy = vertices[i2, 1] - ay
+        wz = vertices[i2, 2] - az
+        cx = uy * wz - uz * wy
+        cy = uz * wx - ux * wz
+        cz = ux * wy - uy * wx
+        r2 = cx * cx + cy * cy + cz * cz
+        if r2 <= _SINE2 * (ux * ux + uy * uy + uz * uz) * (wx * wx + wy * wy + wz * wz):
+            continue  # degenerate face: no normal, contributes nothing
+        if weighting == AREA:
+            # |cross| * unit normal is the cross product itself.
+            w0 = 1.0
+            w1 = 1.0
+            w2 = 1.0
+        else:
+            r = math.sqrt(r2)
+            s = 1.0 / r
+            if weighting == UNIFORM:
+                w0 = 1.0
+                w1 = 1.0
+                w2 = 1.0
+            else:
+                # Two atan2 calls; the third angle from the angle sum
+                # (absolute error ~1e-16, all a weight needs).
+                w0 = math.atan2(r, ux * wx + uy * wy + uz * wz)
+                w1 = math.atan2(r, ux * (ux - wx) + uy * (uy - wy) + uz * (uz - wz))
+                w2 = max(math.pi - w0 - w1, 0.0)
+            cx *= s
+            cy *= s
+            cz *= s
+        a[i0, 0] += w0 * cx
+        a[i0, 1] += w0 * cy
+        a[i0, 2] += w0 * cz
+        a[i1, 0] += w1 * cx
+        a[i1, 1] += w1 * cy
+        a[i1, 2] += w1 * cz
+        a[i2, 0] += w2 * cx
+        a[i2, 1] += w2 * cy
+        a[i2, 2] += w2 * cz
+
+
+@jit
+def _finish_vertex(out, acc, valid, v):
+    """Sum the accumulators of vertex ``v`` into ``out[v]`` and normalize it."""
+    sx = out[v, 0]
+    sy = out[v, 1]
+    sz = out[v, 2]
+    for c in range(acc.shape[0]):
+        sx += acc[c, v, 0]
+        sy += acc[c, v, 1]
+        sz += acc[c, v, 2]
+    r = math.sqrt(sx * sx + sy * sy + sz * sz)
+    if r > 0.0:
+        out[v, 0] = sx / r
+        out[v, 1] = sy / r
+        out[v, 2] = sz / r
+        valid[v] = True
+    else:
+        out[v, 0] = 0.0
+        out[v, 1] = 0.0
+        out[v, 2] = 0.0
+        valid[v] = False
+
+
+@jit
+def vertex_normals_kernel(vertices, faces, weighting, out, valid):
+    """Serial weighted scatter of face normals into ``out`` (zero on entry), then normalize.
+
+    ``valid[v]`` is False where the sum is exactly zero (``out[v]`` stays 0).
+    """
+    _scatter_faces(vertices, faces, weighting, 0, faces.shape[0], out)
+    none = np.zeros((0, out.shape[0], 3))
+    for v in range(out.shape[0]):
+        _finish_vertex(out, none, valid, v)
+
+
 @pjit
-def vertex_normals_kernel(vertices, faces, weighting, acc, out, valid):
-    """Weighted sum of face normals scattered to vertices, then normalized.
+def vertex_normals_parallel_kernel(vertices, faces, weighting, acc, out, valid):
+    """Parallel version of :func:`vertex_normals_kernel` over C face chunks.
 
     ``out`` (N, 3) and ``acc`` (C - 1, N, 3) must be zero on entry. Face chunk
     0 accumulates into ``out``, chunk ``c > 0`` into ``acc[c - 1]``, so the
-    parallel scatter has no races; the chunks are then summed per vertex and
-    normalized in place. ``valid[v]`` is False where the sum is exactly zero
-    (``out[v]`` stays 0).
+    scatter has no races; the chunks are then summed per vertex and
+    normalized in place.
     """
     n_faces = faces.shape[0]
     n_chunks = acc.shape[0] + 1
     for c in prange(n_chunks):
         lo = c * n_faces // n_chunks
         hi = (c + 1) * n_faces // n_chunks
-        a = out if c == 0 else acc[c - 1]
-        for f in range(lo, hi):
-            i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
-            ax, ay, az = vertices[i0, 0], vertices[i0, 1], vertices[i0, 2]
-            bx, by, bz = vertices[i1, 0], vertices[i1, 1], vertices[i1, 2]
-            qx, qy, qz = vertices[i2, 0], vertices[i2, 1], vertices[i2, 2]
-            ux, uy, uz = bx - ax, by - ay, bz - az
-            wx, wy, wz = qx - ax, qy - ay, qz - az
-            cx = uy * wz - uz * wy
-            cy = uz * wx - ux * wz
-            cz = ux * wy - uy * wx
-            r2 = cx * cx + cy * cy + cz * cz
-            if r2 <= _SINE2 * (ux * ux + uy * uy + uz * uz) * (wx * wx + wy * wy + wz * wz):
-                continue  # degenerate face: no normal, contributes nothing
-            if weighting == AREA:
-                # |cross| * unit normal is the cross product itself.
-                w0 = 1.0
-                w1 = 1.0
-                w2 = 1.0
-            else:
-                r = math.sqrt(r2)
-                s = 1.0 / r
-                if weighting == UNIFORM:
-                    w0 = 1.0
-                    w1 = 1.0
-                    w2 = 1.0
-                else:
-                    # Two atan2 calls; the third angle from the angle sum
-                    # (absolute error ~1e-16, all a weight needs).
-                    w0 = math.atan2(r, ux * wx + uy * wy + uz * wz)
-                    w1 = math.atan2(r, (ux * (ux - wx) + uy * (uy - wy) + uz * (uz - wz)))
-                    w2 = max(math.pi - w0 - w1, 0.0)
-                cx *= s
-                cy *= s
-                cz *= s
-            a[i0, 0] += w0 * cx
-            a[i0, 1] += w0 * cy
-            a[i0, 2] += w0 * cz
-            a[i1, 0] += w1 * cx
-            a[i1, 1] += w1 * cy
-            a[i1, 2] += w1 * cz
-            a[i2, 0] += w2 * cx
-            a[i2, 1] += w2 * cy
-            a[i2, 2] += w2 * cz
-    for v in prange(out.shape[0]):
-        sx = out[v, 0]
-        sy = out[v, 1]
-        sz = out[v, 2]
-        for c in range(n_chunks - 1):
-            sx += acc[c, v, 0]
-            sy += acc[c, v, 1]
-            sz += acc[c, v, 2]
-        r = math.sqrt(sx * sx + sy * sy + sz * sz)
-        if r > 0.0:
-            out[v, 0] = sx / r
-            out[v, 1] = sy / r
-            out[v, 2] = sz / r
-            valid[v] = True
+        if c == 0:
+            _scatter_faces(vertices, faces, weighting, lo, hi, out)
         else:
-            out[v, 0] = 0.0
-            out[v, 1] = 0.0
-            out[v, 2] = 0.0
-            valid[v] = False
-
+            _scatter_faces(vertices, faces, weighting, lo, hi, acc[c - 1])
+    for v in prange(out.shape[0]):
+        _finish_vertex(out, acc, valid, v)

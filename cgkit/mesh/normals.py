@@ -188,9 +188,11 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
     NaN for a vertex with no other face, and its angle weighting gives NaN
     next to a zero-length edge; here such vertices get 0 and ``valid`` False).
     Angles are ``atan2(|e1 x e2|, e1 . e2)`` (see :func:`corner_angles`).
-    The scatter runs in a numba kernel, in parallel over chunks of faces with
-    one accumulator per chunk above ~200k faces, so the last bit of the
-    result can depend on the thread count.
+    The scatter runs in a numba kernel: serial below 200k faces (a parallel
+    region costs more than the work there, and on a loaded machine a whole
+    scheduler slice), above that in parallel over chunks of faces with one
+    accumulator per chunk, so the last bit of the result can depend on the
+    thread count.
 
     Examples
     --------
@@ -206,8 +208,9 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
     valid = np.zeros(n, dtype=bool)
     if f.shape[0] == 0 or n == 0:
         return out, valid
-    chunks = max(1, min(num_threads(), f.shape[0] // (_PARALLEL_MIN_FACES // 2))) \
-        if f.shape[0] >= _PARALLEL_MIN_FACES else 1
-    acc = np.zeros((chunks - 1, n, 3))
-    _k.vertex_normals_kernel(v, f, code, acc, out, valid)
+    chunks = min(num_threads(), f.shape[0] // (_PARALLEL_MIN_FACES // 2))
+    if f.shape[0] >= _PARALLEL_MIN_FACES and chunks > 1:
+        _k.vertex_normals_parallel_kernel(v, f, code, np.zeros((chunks - 1, n, 3)), out, valid)
+    else:
+        _k.vertex_normals_kernel(v, f, code, out, valid)
     return out, valid
