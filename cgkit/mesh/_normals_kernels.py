@@ -8,8 +8,6 @@ coordinates.
 
 import math
 
-import numpy as np
-
 from .._numba import jit, pjit, prange
 
 # Weighting codes shared with normals.py.
@@ -90,10 +88,15 @@ def corner_angles_kernel(vertices, faces, angles):
 
 
 @jit
-def _scatter_faces(vertices, faces, weighting, lo, hi, a):
-    """Add the weighted normals of faces ``lo:hi`` to their vertices' rows of ``a``."""
-    for f in range(lo, hi):
+def _scatter_faces(vertices, faces, weighting, lo, hi, out):
+    """Add each face's weighted normal to its corners whose index is in [lo, hi)."""
+    for f in range(faces.shape[0]):
         i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
+        in0 = lo <= i0 < hi
+        in1 = lo <= i1 < hi
+        in2 = lo <= i2 < hi
+        if not (in0 or in1 or in2):
+            continue
         ax, ay, az = vertices[i0, 0], vertices[i0, 1], vertices[i0, 2]
         ux = vertices[i1, 0] - ax
         uy = vertices[i1, 1] - ay
@@ -128,38 +131,35 @@ def _scatter_faces(vertices, faces, weighting, lo, hi, a):
             cx *= s
             cy *= s
             cz *= s
-        a[i0, 0] += w0 * cx
-        a[i0, 1] += w0 * cy
-        a[i0, 2] += w0 * cz
-        a[i1, 0] += w1 * cx
-        a[i1, 1] += w1 * cy
-        a[i1, 2] += w1 * cz
-        a[i2, 0] += w2 * cx
-        a[i2, 1] += w2 * cy
-        a[i2, 2] += w2 * cz
+        if in0:
+            out[i0, 0] += w0 * cx
+            out[i0, 1] += w0 * cy
+            out[i0, 2] += w0 * cz
+        if in1:
+            out[i1, 0] += w1 * cx
+            out[i1, 1] += w1 * cy
+            out[i1, 2] += w1 * cz
+        if in2:
+            out[i2, 0] += w2 * cx
+            out[i2, 1] += w2 * cy
+            out[i2, 2] += w2 * cz
 
 
 @jit
-def _finish_vertex(out, acc, valid, v):
-    """Sum the accumulators of vertex ``v`` into ``out[v]`` and normalize it."""
-    sx = out[v, 0]
-    sy = out[v, 1]
-    sz = out[v, 2]
-    for c in range(acc.shape[0]):
-        sx += acc[c, v, 0]
-        sy += acc[c, v, 1]
-        sz += acc[c, v, 2]
-    r = math.sqrt(sx * sx + sy * sy + sz * sz)
-    if r > 0.0:
-        out[v, 0] = sx / r
-        out[v, 1] = sy / r
-        out[v, 2] = sz / r
-        valid[v] = True
-    else:
-        out[v, 0] = 0.0
-        out[v, 1] = 0.0
-        out[v, 2] = 0.0
-        valid[v] = False
+def _normalize_rows(out, valid, lo, hi):
+    """Normalize rows lo:hi of ``out`` in place; ``valid`` False (row 0) where zero."""
+    for v in range(lo, hi):
+        sx = out[v, 0]
+        sy = out[v, 1]
+        sz = out[v, 2]
+        r = math.sqrt(sx * sx + sy * sy + sz * sz)
+        if r > 0.0:
+            out[v, 0] = sx / r
+            out[v, 1] = sy / r
+            out[v, 2] = sz / r
+            valid[v] = True
+        else:
+            valid[v] = False
 
 
 @jit
@@ -168,29 +168,23 @@ def vertex_normals_kernel(vertices, faces, weighting, out, valid):
 
     ``valid[v]`` is False where the sum is exactly zero (``out[v]`` stays 0).
     """
-    _scatter_faces(vertices, faces, weighting, 0, faces.shape[0], out)
-    none = np.zeros((0, out.shape[0], 3))
-    for v in range(out.shape[0]):
-        _finish_vertex(out, none, valid, v)
+    n = out.shape[0]
+    _scatter_faces(vertices, faces, weighting, 0, n, out)
+    _normalize_rows(out, valid, 0, n)
 
 
 @pjit
-def vertex_normals_parallel_kernel(vertices, faces, weighting, acc, out, valid):
-    """Parallel version of :func:`vertex_normals_kernel` over C face chunks.
+def vertex_normals_parallel_kernel(vertices, faces, weighting, n_chunks, out, valid):
+    """Parallel :func:`vertex_normals_kernel`: chunk ``c`` owns a range of vertices.
 
-    ``out`` (N, 3) and ``acc`` (C - 1, N, 3) must be zero on entry. Face chunk
-    0 accumulates into ``out``, chunk ``c > 0`` into ``acc[c - 1]``, so the
-    scatter has no races; the chunks are then summed per vertex and
-    normalized in place.
+    Every chunk scans all faces and adds only to the vertices it owns, so
+    there are no races, no extra accumulators and no reduction, and each
+    vertex sums its faces in face order: the result is bitwise equal to the
+    serial kernel's whatever the thread count. ``out`` must be zero on entry.
     """
-    n_faces = faces.shape[0]
-    n_chunks = acc.shape[0] + 1
+    n = out.shape[0]
     for c in prange(n_chunks):
-        lo = c * n_faces // n_chunks
-        hi = (c + 1) * n_faces // n_chunks
-        if c == 0:
-            _scatter_faces(vertices, faces, weighting, lo, hi, out)
-        else:
-            _scatter_faces(vertices, faces, weighting, lo, hi, acc[c - 1])
-    for v in prange(out.shape[0]):
-        _finish_vertex(out, acc, valid, v)
+        lo = c * n // n_chunks
+        hi = (c + 1) * n // n_chunks
+        _scatter_faces(vertices, faces, weighting, lo, hi, out)
+        _normalize_rows(out, valid, lo, hi)

@@ -33,8 +33,7 @@ DEGENERATE_SINE = _k.DEGENERATE_SINE
 #: Vertex-normal weightings accepted by :func:`vertex_normals`.
 WEIGHTINGS = ("uniform", "area", "angle")
 _CODES = {"uniform": _k.UNIFORM, "area": _k.AREA, "angle": _k.ANGLE}
-# Below this many faces one accumulator (a serial scatter) is cheaper than
-# allocating and reducing one per thread.
+# Below this many faces the serial kernel is faster than a parallel region.
 _PARALLEL_MIN_FACES = 200_000
 
 
@@ -190,9 +189,9 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
     Angles are ``atan2(|e1 x e2|, e1 . e2)`` (see :func:`corner_angles`).
     The scatter runs in a numba kernel: serial below 200k faces (a parallel
     region costs more than the work there, and on a loaded machine a whole
-    scheduler slice), above that in parallel over chunks of faces with one
-    accumulator per chunk, so the last bit of the result can depend on the
-    thread count.
+    scheduler slice), above that in parallel with each thread owning a range
+    of vertices. Each vertex sums its faces in face order either way, so the
+    result does not depend on the thread count.
 
     Examples
     --------
@@ -208,9 +207,9 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
     valid = np.zeros(n, dtype=bool)
     if f.shape[0] == 0 or n == 0:
         return out, valid
-    chunks = min(num_threads(), f.shape[0] // (_PARALLEL_MIN_FACES // 2))
+    chunks = num_threads()
     if f.shape[0] >= _PARALLEL_MIN_FACES and chunks > 1:
-        _k.vertex_normals_parallel_kernel(v, f, code, np.zeros((chunks - 1, n, 3)), out, valid)
+        _k.vertex_normals_parallel_kernel(v, f, code, chunks, out, valid)
     else:
         _k.vertex_normals_kernel(v, f, code, out, valid)
     return out, valid

@@ -121,13 +121,14 @@ def test_corner_angles_matches_igl(case):
     np.testing.assert_allclose(corner_angles(v, f), igl.internal_angles(v, f), rtol=0, atol=1e-12)
 
 
-def test_parallel_chunks_match_serial(monkeypatch):
+def test_parallel_kernel_equals_serial_bitwise(monkeypatch):
     v, f = icosphere(3)
     serial = {w: vertex_normals(v, f, weighting=w)[0] for w in IGL_WEIGHTING}
     monkeypatch.setattr(normals_module, "_PARALLEL_MIN_FACES", 64)
-    monkeypatch.setattr(normals_module, "num_threads", lambda: 3)  # three chunks, whatever the machine
-    for w, ref in serial.items():
-        np.testing.assert_allclose(vertex_normals(v, f, weighting=w)[0], ref, rtol=0, atol=1e-15)
+    for chunks in (2, 3, 7):  # whatever the machine's thread count
+        monkeypatch.setattr(normals_module, "num_threads", lambda: chunks)
+        for w, ref in serial.items():
+            np.testing.assert_array_equal(vertex_normals(v, f, weighting=w)[0], ref)
 
 
 # -- hard cases -----------------------------------------------------------------
