@@ -1,9 +1,11 @@
 """Loop subdivision and midpoint (linear 1-to-4) subdivision of triangle meshes.
 
 Both schemes split every triangle into four by inserting one vertex per edge;
-they differ only in where the vertices go. Each step is a sparse linear
-operator ``S`` of shape (N + E, N) with ``V_new = S @ V``, so per-vertex
-attributes (uv, colors, tangents) are subdivided with the very same operator.
+they differ only in where the vertices go. Each step is a linear operator
+``S`` of shape (N + E, N) with ``V_new = S @ V``: :func:`loop_matrix` and
+:func:`midpoint_matrix` return it as a sparse matrix, while the array
+functions apply the same stencils directly (a numba kernel for Loop), and
+per-vertex attributes (uv, colors, tangents) go through the very same step.
 
 Vertex and face order (the same as libigl's ``igl.loop`` / ``igl.upsample``):
 
@@ -22,6 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._validate import as_faces, as_points, as_positive_int, check_choice
+from ._subdivision_kernels import edge_index_kernel, loop_step_kernel
 from .mesh import Mesh
 
 __all__ = ["edge_split_indices", "loop_matrix", "midpoint_matrix", "loop_subdivision",
@@ -55,20 +58,11 @@ def edge_split_indices(faces):
     nf = f.shape[0]
     if nf == 0:
         return (np.zeros((0, 3), np.int64), np.zeros((0, 2), np.int64), np.zeros(0, np.int64))
-    a = f.reshape(-1)
-    b = np.roll(f, -1, axis=1).reshape(-1)
-    lo, hi = np.minimum(a, b), np.maximum(a, b)
-    key = lo * (int(max(f.max(), 0)) + 1) + hi
-    _, first, inverse, counts = np.unique(key, return_index=True, return_inverse=True,
-                                          return_counts=True)
-    # np.unique numbers edges by key; renumber them by first appearance.
-    order = np.argsort(first, kind="stable")
-    rank = np.empty_like(order)
-    rank[order] = np.arange(order.size)
-    edge_of_corner = rank[inverse.reshape(-1)].reshape(nf, 3)
-    first_he = first[order]
-    edges = np.stack([a[first_he], b[first_he]], axis=1)
-    return edge_of_corner, edges, counts[order]
+    eoc = np.empty(3 * nf, np.int64)
+    edges = np.empty((3 * nf, 2), np.int64)
+    counts = np.empty(3 * nf, np.int64)
+    ne = edge_index_kernel(f, int(f.max()) + 1, eoc, edges, counts)
+    return eoc.reshape(nf, 3), edges[:ne].copy(), counts[:ne].copy()
 
 
 def _split_faces(faces, edge_of_corner, n_vertices):
@@ -120,6 +114,42 @@ def _beta(valence, weights):
     return np.where(valence > 0, beta, 0.0)
 
 
+def _manifold_edges(f):
+    eoc, edges, counts = edge_split_indices(f)
+    if edges.shape[0] and counts.max() > 2:
+        bad = int(np.argmax(counts > 2))
+        raise ValueError(
+            f"`faces` must be edge-manifold for Loop subdivision; edge {tuple(edges[bad].tolist())} "
+            f"is shared by {int(counts[bad])} faces (use midpoint subdivision or repair the mesh)")
+    return eoc, edges, counts
+
+
+def _even_weights(n, edges, counts, weights):
+    # (beta, own weight, boundary-neighbour weight, on-boundary flag) per vertex.
+    valence = np.bincount(edges.reshape(-1), minlength=n)
+    n_bnd = np.bincount(edges[counts == 1].reshape(-1), minlength=n)
+    on_bnd = n_bnd > 0
+    beta = _beta(valence, weights)
+    bnd_w = np.where(on_bnd, 0.25 / np.maximum(n_bnd, 1), 0.0)
+    diag = np.where(on_bnd, 0.75, 1.0 - valence * beta)
+    return beta, diag, bnd_w, on_bnd
+
+
+def _loop_step(X, F, weights):
+    """One Loop step on per-vertex data X (N, D) with the numba kernel."""
+    n = X.shape[0]
+    eoc, edges, counts = _manifold_edges(F)
+    beta, diag, bnd_w, on_bnd = _even_weights(n, edges, counts, weights)
+    out = np.empty((n + edges.shape[0], X.shape[1]))
+    loop_step_kernel(np.ascontiguousarray(X), F, eoc, edges, counts, beta, diag, bnd_w, on_bnd, out)
+    return out, _split_faces(F, eoc, n)
+
+
+def _midpoint_step(X, F):
+    eoc, edges, _ = edge_split_indices(F)
+    return np.concatenate([X, 0.5 * (X[edges[:, 0]] + X[edges[:, 1]])]), _split_faces(F, eoc, X.shape[0])
+
+
 def loop_matrix(n_vertices, faces, *, weights="warren"):
     """The sparse operator and new faces of one Loop subdivision step.
 
@@ -159,13 +189,9 @@ def loop_matrix(n_vertices, faces, *, weights="warren"):
     n = as_positive_int("n_vertices", n_vertices, allow_zero=True)
     f = as_faces("faces", faces, n)
     check_choice("weights", weights, ("warren", "loop"))
-    eoc, edges, counts = edge_split_indices(f)
+    eoc, edges, counts = _manifold_edges(f)
     ne = edges.shape[0]
-    if ne and counts.max() > 2:
-        bad = int(np.argmax(counts > 2))
-        raise ValueError(
-            f"`faces` must be edge-manifold for Loop subdivision; edge {tuple(edges[bad].tolist())} "
-            f"is shared by {int(counts[bad])} faces (use midpoint subdivision or repair the mesh)")
+    beta, diag, bnd_w, on_bnd = _even_weights(n, edges, counts, weights)
     # Odd vertices: one stencil contribution per half-edge (face corner).
     he_edge = eoc.reshape(-1)
     interior = counts[he_edge] == 2
@@ -180,16 +206,10 @@ def loop_matrix(n_vertices, faces, *, weights="warren"):
     vals_odd = np.concatenate([w_ab, w_ab, np.full(int(interior.sum()), 1.0 / 8.0)])
     # Even vertices.
     boundary_edge = counts == 1
-    valence = np.bincount(edges.reshape(-1), minlength=n)
-    n_bnd = np.bincount(edges[boundary_edge].reshape(-1), minlength=n)
-    on_bnd = n_bnd > 0
-    beta = _beta(valence, weights)
     u, v = edges[:, 0], edges[:, 1]
     w_uv = np.where(on_bnd[u], 0.0, beta[u])  # weight of v in the new position of u
     w_vu = np.where(on_bnd[v], 0.0, beta[v])
     bu, bv = edges[boundary_edge, 0], edges[boundary_edge, 1]
-    bnd_w = np.where(on_bnd, 0.25 / np.maximum(n_bnd, 1), 0.0)
-    diag = np.where(on_bnd, 0.75, 1.0 - valence * beta)
     rows_even = np.concatenate([np.arange(n), u, v, bu, bv])
     cols_even = np.concatenate([np.arange(n), v, u, bv, bu])
     vals_even = np.concatenate([diag, w_uv, w_vu, bnd_w[bu], bnd_w[bv]])
@@ -204,8 +224,7 @@ def _iterate(vertices, faces, iterations, step):
     F = as_faces("faces", faces, V.shape[0])
     it = as_positive_int("iterations", iterations, allow_zero=True)
     for _ in range(it):
-        S, F = step(V.shape[0], F)
-        V = np.asarray(S @ V)
+        V, F = step(V, F)
     return np.ascontiguousarray(V), F
 
 
@@ -249,7 +268,7 @@ def loop_subdivision(vertices, faces, *, iterations=1, weights="warren"):
     ((6, 3), (4, 3))
     """
     check_choice("weights", weights, ("warren", "loop"))
-    return _iterate(vertices, faces, iterations, lambda n, f: loop_matrix(n, f, weights=weights))
+    return _iterate(vertices, faces, iterations, lambda V, F: _loop_step(V, F, weights))
 
 
 def midpoint_subdivision(vertices, faces, *, iterations=1):
@@ -273,15 +292,14 @@ def midpoint_subdivision(vertices, faces, *, iterations=1):
     -----
     The surface does not change; vertex and face order match ``igl.upsample``.
     """
-    return _iterate(vertices, faces, iterations, midpoint_matrix)
+    return _iterate(vertices, faces, iterations, _midpoint_step)
 
 
 def _subdivide_corner_attr(values, index_faces, n_faces_before, iterations):
     # Per-corner attributes have their own index mesh; midpoint rule keeps seams.
     vals, idx = values, index_faces
     for _ in range(iterations):
-        S, idx = midpoint_matrix(vals.shape[0], idx)
-        vals = np.asarray(S @ vals)
+        vals, idx = _midpoint_step(vals, idx)
     return vals, idx
 
 
@@ -321,11 +339,7 @@ def subdivide(mesh, *, method="loop", iterations=1, weights="warren"):
     cols = [V] + [a for a in per_vertex.values() if a is not None]
     X = np.concatenate(cols, axis=1) if len(cols) > 1 else V
     for _ in range(it):
-        if method == "loop":
-            S, F = loop_matrix(X.shape[0], F, weights=weights)
-        else:
-            S, F = midpoint_matrix(X.shape[0], F)
-        X = np.asarray(S @ X)
+        X, F = _loop_step(X, F, weights) if method == "loop" else _midpoint_step(X, F)
     out = {"vertices": X[:, :3], "faces": F}
     col = 3
     for k, a in per_vertex.items():

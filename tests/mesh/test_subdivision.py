@@ -171,3 +171,40 @@ def test_subdivide_per_corner_uv_keeps_seams():
     assert (out.uv[out.uv_faces[:4]] <= 1).all() and (out.uv[out.uv_faces[4:]] >= 5).all()
     # Positions and uv agree corner by corner with a linear map per chart.
     np.testing.assert_allclose(out.uv[out.uv_faces[:4]], out.vertices[out.faces[:4]][..., :2])
+
+
+def _edge_numbering_reference(faces):
+    # Slow, obvious version: walk the half-edges, dictionary of undirected edges.
+    ids, edges, counts, eoc = {}, [], [], np.empty(np.shape(faces), np.int64)
+    for i, f in enumerate(np.asarray(faces).tolist()):
+        for j in range(3):
+            a, b = f[j], f[(j + 1) % 3]
+            key = (min(a, b), max(a, b))
+            if key not in ids:
+                ids[key] = len(edges)
+                edges.append((a, b))
+                counts.append(0)
+            counts[ids[key]] += 1
+            eoc[i, j] = ids[key]
+    return eoc, np.array(edges).reshape(-1, 2), np.array(counts)
+
+
+@settings(deadline=None, max_examples=40)
+@given(st.integers(0, 2**32 - 1), st.integers(1, 40), st.integers(3, 12))
+def test_edge_index_kernel_matches_reference(seed, n_faces, n_vertices):
+    # Random triangle soups: repeated, non-manifold and flipped edges included.
+    rng = np.random.default_rng(seed)
+    F = np.array([rng.choice(n_vertices, 3, replace=False) for _ in range(n_faces)])
+    got = edge_split_indices(F)
+    want = _edge_numbering_reference(F)
+    for g, w in zip(got, want):
+        np.testing.assert_array_equal(g, w)
+
+
+@pytest.mark.parametrize("case", [_closed, _open])
+def test_loop_kernel_equals_sparse_operator(case):
+    V, F = case()
+    S, F_s = loop_matrix(V.shape[0], F)
+    V2, F2 = loop_subdivision(V, F)
+    np.testing.assert_array_equal(F2, F_s)
+    np.testing.assert_allclose(V2, S @ V, rtol=0, atol=1e-14)
