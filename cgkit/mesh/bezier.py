@@ -23,8 +23,15 @@ __all__ = ["bernstein", "bezier_casteljau", "bezier_bernstein", "bezier_derivati
            "bezier_hodograph", "bezier_split", "bezier_flatten", "rasterize_bezier"]
 
 
-def _control(control_points, min_points=1):
-    P = as_points("control_points", control_points, range(1, 65))
+def control_points_array(control_points, min_points=1):
+    """Validate control points of any dimension D >= 1 as an (n, D) float64 array."""
+    try:
+        shape = np.shape(control_points)
+    except ValueError:  # ragged input: as_points words the error
+        shape = None
+    if shape is not None and (len(shape) != 2 or shape[1] < 1):
+        raise ValueError(f"`control_points` must have shape (n, D) with D >= 1; got {tuple(shape)}")
+    P = as_points("control_points", control_points, shape[1] if shape else 2)
     if P.shape[0] < min_points:
         raise ValueError(f"`control_points` must hold at least {min_points} point(s); got {P.shape[0]}")
     return P
@@ -57,6 +64,11 @@ def bernstein(degree, t):
     -------
     (T, n + 1) float64 ndarray (or (n + 1,) for scalar ``t``)
         ``B[k, i] = C(n, i) t_k^i (1 - t_k)^(n - i)``; rows sum to 1.
+
+    Examples
+    --------
+    >>> bernstein(2, 0.5)
+    array([0.25, 0.5 , 0.25])
     """
     n = as_positive_int("degree", degree, allow_zero=True)
     ts, scalar = _params(t)
@@ -82,7 +94,7 @@ def bezier_bernstein(control_points, t):
     (T, D) float64 ndarray (or (D,) for scalar ``t``)
         Curve points ``sum_i B_i^n(t) P_i``.
     """
-    P = _control(control_points)
+    P = control_points_array(control_points)
     ts, scalar = _params(t)
     out = bernstein(P.shape[0] - 1, ts) @ P
     return out[0] if scalar else out
@@ -114,7 +126,7 @@ def bezier_casteljau(control_points, t):
     >>> bezier_casteljau([[0., 0.], [1., 2.], [2., 0.]], 0.5)
     array([1., 1.])
     """
-    P = _control(control_points)
+    P = control_points_array(control_points)
     ts, scalar = _params(t)
     Q = np.broadcast_to(P, (ts.size,) + P.shape).copy()
     tt = ts[:, None, None]
@@ -140,7 +152,7 @@ def bezier_hodograph(control_points, order=1):
         ``n (P_(i+1) - P_i)`` applied k times. If k > n the derivative is the
         zero curve (one zero control point).
     """
-    P = _control(control_points)
+    P = control_points_array(control_points)
     k = as_positive_int("order", order, allow_zero=True)
     for _ in range(k):
         m = P.shape[0] - 1
@@ -194,7 +206,7 @@ def bezier_split(control_points, t=0.5):
     The left curve's control points are the first points of every de
     Casteljau level, the right curve's the last points (reversed levels).
     """
-    P = _control(control_points)
+    P = control_points_array(control_points)
     s = as_scalar("t", t, lo=0.0, hi=1.0)
     left, right = [P[0]], [P[-1]]
     Q = P
@@ -226,7 +238,7 @@ def bezier_flatten(control_points, *, tolerance=0.01):
     (a bound on |B''| / 8 per segment), so M is chosen to make that
     bound <= tolerance.
     """
-    P = _control(control_points)
+    P = control_points_array(control_points)
     tol = as_scalar("tolerance", tolerance, lo=0.0, lo_open=True)
     n = P.shape[0] - 1
     m = 1
@@ -267,7 +279,7 @@ def rasterize_bezier(control_points, shape, *, width=1.0, tolerance=0.01, out=No
     to a pixel axis and a smooth approximation otherwise; the stroke ends in
     round caps. The curve is flattened to a polyline first.
     """
-    P = _control(control_points, 1)
+    P = control_points_array(control_points, 1)
     if P.shape[1] != 2:
         raise ValueError(f"`control_points` must have shape (N, 2); got {P.shape}")
     try:

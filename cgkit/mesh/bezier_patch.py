@@ -169,6 +169,13 @@ def tessellate_bezier_patch(control_net, *, resolution=8, drop_degenerate=True):
         :func:`bezier_patch_normals`; a point where none exists gets the
         normal of a neighbouring grid point). Faces are counter-clockwise
         around that normal.
+
+    Examples
+    --------
+    >>> P = [[[0., 0, 0], [0, 1, 0]], [[1, 0, 0], [1, 1, 0]]]
+    >>> m = tessellate_bezier_patch(P, resolution=2)
+    >>> m.n_faces, m.normals[0]
+    (8, array([0., 0., 1.]))
     """
     P = _net(control_net)
     if P.shape[2] != 3:

@@ -16,7 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validate import as_points, as_positive_int, check_finite
+from .._validate import as_positive_int, check_finite
+from .bezier import control_points_array
 
 __all__ = ["uniform_knots", "bspline_basis", "bspline", "bspline_derivative"]
 
@@ -160,8 +161,16 @@ def bspline(control_points, knots, degree, t):
     for r = 1..p and j = p..r:
     ``alpha = (t - t_(j+s-p)) / (t_(j+1+s-r) - t_(j+s-p))``,
     ``d_j = (1 - alpha) d_(j-1) + alpha d_j``; the result is ``d_p``.
+
+    Examples
+    --------
+    >>> k = uniform_knots(4, 3)
+    >>> k
+    array([0., 0., 0., 0., 1., 1., 1., 1.])
+    >>> bspline([[0., 0.], [1., 2.], [3., 2.], [4., 0.]], k, 3, 0.5)
+    array([2. , 1.5])
     """
-    P = as_points("control_points", control_points, range(1, 65))
+    P = control_points_array(control_points)
     k, p, ts, s, scalar = _check(knots, degree, P.shape[0], t)
     if P.shape[0] < p + 1:
         raise ValueError(f"`control_points` must hold at least degree + 1 = {p + 1} points")
@@ -200,7 +209,7 @@ def bspline_derivative(control_points, knots, degree, t, *, order=1):
     ``Q_i = p (P_(i+1) - P_i) / (t_(i+p+1) - t_(i+1))`` (0 where the knot
     difference is 0).
     """
-    P = as_points("control_points", control_points, range(1, 65))
+    P = control_points_array(control_points)
     k, p, ts, _, scalar = _check(knots, degree, P.shape[0], t)
     m = as_positive_int("order", order, allow_zero=True)
     if m > p:

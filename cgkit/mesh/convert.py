@@ -227,6 +227,13 @@ def to_vf(mesh):
     -------
     V : (N, 3) float64 ndarray, C-contiguous copy
     F : (F, 3) int64 ndarray, C-contiguous copy
+
+    Examples
+    --------
+    >>> from cgkit.mesh.primitives import cube
+    >>> V, F = to_vf(cube())
+    >>> V.shape, F.shape
+    ((24, 3), (12, 3))
     """
     _check_mesh(mesh)
     return np.array(mesh.vertices, order="C"), np.array(mesh.faces, order="C")

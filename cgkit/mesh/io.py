@@ -187,6 +187,16 @@ def write_mesh(path, mesh, *, file_format=None):
     The data are written to a temporary file beside the target and renamed
     over it (``os.replace``); on any error the temporary file is removed and
     the target is left as it was.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from cgkit.mesh.primitives import cube
+    >>> path = os.path.join(tempfile.mkdtemp(), "cube.obj")
+    >>> write_mesh(path, cube().replace(tangents=[[1.0, 0, 0]] * 24))
+    ('tangents',)
+    >>> read_mesh(path).n_faces
+    12
     """
     if not isinstance(mesh, Mesh):
         raise TypeError(f"`mesh` must be a cgkit Mesh; got {type(mesh).__name__}")

@@ -156,6 +156,12 @@ def uv_sphere(radius=1.0, *, n_lon=32, n_lat=16):
         ``u = phi / (2 pi)``, ``v = 1 - theta / pi`` (v = 1 at the north pole
         +y). The seam column u = 0 / u = 1 and the pole vertices (one per
         column) are split.
+
+    Examples
+    --------
+    >>> m = uv_sphere(n_lon=8, n_lat=4)
+    >>> m.n_vertices, m.n_faces
+    (45, 48)
     """
     r = as_scalar("radius", radius, lo=0.0, lo_open=True)
     nu, nv = as_positive_int("n_lon", n_lon), as_positive_int("n_lat", n_lat)
@@ -252,6 +258,11 @@ def icosphere(radius=1.0, *, level=2):
         projection onto the sphere); normals ``p / r``; uv from
         :func:`spherical_uv`, so vertices on the u seam and at the poles are
         split.
+
+    Examples
+    --------
+    >>> icosphere(level=1).n_faces
+    80
     """
     r = as_scalar("radius", radius, lo=0.0, lo_open=True)
     lv = as_positive_int("level", level, allow_zero=True)

@@ -62,6 +62,12 @@ def teapot(resolution=8, *, y_up=True):
     is transposed (u and v swapped) before tessellation to make the faces
     outward. The teapot is not watertight: the lid rests in the rim with a
     gap, and the spout and handle pierce the body without being trimmed.
+
+    Examples
+    --------
+    >>> m = teapot(4)
+    >>> m.n_vertices, m.n_faces
+    (800, 992)
     """
     r = as_positive_int("resolution", resolution)
     parts = [tessellate_bezier_patch(net.swapaxes(0, 1), resolution=r)

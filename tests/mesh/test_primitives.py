@@ -134,3 +134,13 @@ def test_cube_faces_have_full_uv_squares():
 def test_primitives_reject_bad_arguments(call, match):
     with pytest.raises((ValueError, TypeError), match=match):
         call()
+
+
+@pytest.mark.parametrize("name", ["subdivision", "bezier", "bezier_patch", "bspline", "primitives", "teapot",
+                                  "io", "convert"])
+def test_docstring_examples_of_geometry_modules(name):
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module(f"cgkit.mesh.{name}"), optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.failed == 0 and result.attempted > 0
