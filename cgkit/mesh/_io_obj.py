@@ -136,18 +136,14 @@ def format_obj(mesh):
     F = mesh.faces + 1
     T = None if mesh.uv is None else (mesh.uv_faces if mesh.uv_faces is not None else mesh.faces) + 1
     N = None if mesh.normals is None else (mesh.normal_faces if mesh.normal_faces is not None else mesh.faces) + 1
-    lines = []
-    for i in range(F.shape[0]):
-        corners = []
-        for j in range(3):
-            c = str(F[i, j])
-            if T is not None and N is not None:
-                c += f"/{T[i, j]}/{N[i, j]}"
-            elif T is not None:
-                c += f"/{T[i, j]}"
-            elif N is not None:
-                c += f"//{N[i, j]}"
-            corners.append(c)
-        lines.append("f " + " ".join(corners) + "\n")
-    out.append("".join(lines))
+    if T is not None and N is not None:
+        corner, cols = "%d/%d/%d", np.stack([F, T, N], axis=2)
+    elif T is not None:
+        corner, cols = "%d/%d", np.stack([F, T], axis=2)
+    elif N is not None:
+        corner, cols = "%d//%d", np.stack([F, N], axis=2)
+    else:
+        corner, cols = "%d", F[:, :, None]
+    fmt = "f " + " ".join([corner] * 3) + "\n"
+    out.append("".join([fmt % tuple(row) for row in cols.reshape(F.shape[0], 3 * cols.shape[2]).tolist()]))
     return "".join(out)

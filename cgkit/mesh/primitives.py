@@ -257,7 +257,8 @@ def icosphere(radius=1.0, *, level=2):
         Vertices on the sphere (each midpoint step is followed by a
         projection onto the sphere); normals ``p / r``; uv from
         :func:`spherical_uv`, so vertices on the u seam and at the poles are
-        split.
+        split, and faces next to the seam have u slightly above 1 (sample
+        the texture with wrap-around in u).
 
     Examples
     --------
