@@ -241,3 +241,16 @@ def test_read_ascii_stl_and_reject_truncated_ascii_stl(tmp_path):
     (tmp_path / "cut.stl").write_text(text[: len(text) // 2])
     with pytest.raises(ValueError, match="truncated"):
         read_mesh(tmp_path / "cut.stl")
+
+
+def test_read_off_and_colored_ply_written_by_trimesh(tmp_path):
+    m = icosphere(level=1)
+    colors = np.random.default_rng(5).integers(0, 256, (m.n_vertices, 4)).astype(np.uint8)
+    tm = trimesh.Trimesh(m.vertices, m.faces, vertex_colors=colors, process=False)
+    (tmp_path / "t.off").write_text(trimesh.exchange.off.export_off(tm))
+    r = read_mesh(tmp_path / "t.off")
+    np.testing.assert_allclose(r.vertices, m.vertices, atol=1e-9)  # trimesh writes 10 decimals
+    np.testing.assert_array_equal(r.faces, m.faces)
+    (tmp_path / "c.ply").write_bytes(trimesh.exchange.ply.export_ply(tm))
+    r = read_mesh(tmp_path / "c.ply")
+    np.testing.assert_array_equal(r.colors, colors / 255.0)  # uchar colors come back in [0, 1]

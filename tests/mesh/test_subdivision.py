@@ -33,20 +33,12 @@ def _open():
 
 @pytest.mark.parametrize("case", [_closed, _open])
 @pytest.mark.parametrize("iterations", [1, 2])
-def test_loop_subdivision_matches_igl(case, iterations):
+@pytest.mark.parametrize("ours, theirs", [(loop_subdivision, igl.loop), (midpoint_subdivision, igl.upsample)],
+                         ids=["loop-vs-igl.loop", "midpoint-vs-igl.upsample"])
+def test_subdivision_matches_igl(case, iterations, ours, theirs):
     V, F = case()
-    V2, F2 = loop_subdivision(V, F, iterations=iterations)
-    Vi, Fi = igl.loop(V, F, iterations)
-    np.testing.assert_array_equal(F2, Fi)
-    np.testing.assert_allclose(V2, Vi, rtol=0, atol=1e-12)
-
-
-@pytest.mark.parametrize("case", [_closed, _open])
-@pytest.mark.parametrize("iterations", [1, 2])
-def test_midpoint_subdivision_matches_igl_upsample(case, iterations):
-    V, F = case()
-    V2, F2 = midpoint_subdivision(V, F, iterations=iterations)
-    Vi, Fi = igl.upsample(V, F, iterations)
+    V2, F2 = ours(V, F, iterations=iterations)
+    Vi, Fi = theirs(V, F, iterations)
     np.testing.assert_array_equal(F2, Fi)
     np.testing.assert_allclose(V2, Vi, rtol=0, atol=1e-12)
 
