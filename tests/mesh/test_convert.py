@@ -119,3 +119,14 @@ def test_from_vf_rejects_bad_arrays():
         to_vf((np.zeros((3, 3)), [[0, 1, 2]]))
     with pytest.raises(TypeError, match="tm"):
         from_trimesh(pv.Sphere())
+
+
+def test_from_pyvista_example_meshes_offline():
+    from pyvista import examples
+
+    for load in (examples.load_airplane, examples.load_ant):
+        poly = load()
+        m = from_pyvista(poly)
+        tri = poly.triangulate()
+        assert m.n_faces == tri.n_cells
+        np.testing.assert_array_equal(m.vertices, np.asarray(tri.points, dtype=np.float64))

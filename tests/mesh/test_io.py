@@ -254,3 +254,19 @@ def test_read_off_and_colored_ply_written_by_trimesh(tmp_path):
     (tmp_path / "c.ply").write_bytes(trimesh.exchange.ply.export_ply(tm))
     r = read_mesh(tmp_path / "c.ply")
     np.testing.assert_array_equal(r.colors, colors / 255.0)  # uchar colors come back in [0, 1]
+
+
+@pytest.mark.parametrize("keep", [("normals",), ("uv",), ()])
+def test_obj_round_trip_with_partial_attributes(tmp_path, keep):
+    m = icosphere(level=1)
+    m = Mesh(m.vertices, m.faces, **{k: getattr(m, k) for k in keep})
+    write_mesh(tmp_path / "p.obj", m)
+    text = (tmp_path / "p.obj").read_text()
+    face = next(line for line in text.splitlines() if line.startswith("f "))
+    assert face.count("//") == (3 if keep == ("normals",) else 0)
+    r = read_mesh(tmp_path / "p.obj")
+    for key in ("vertices", "faces", "normals", "uv"):
+        a, b = getattr(r, key), getattr(m, key)
+        assert (a is None) == (b is None)
+        if a is not None:
+            np.testing.assert_array_equal(a, b)
