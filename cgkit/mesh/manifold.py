@@ -24,12 +24,19 @@ __all__ = [
 ]
 
 
-def _grouped_half_edges(f):
-    """Half-edge ids sorted by undirected edge, with each one's edge id."""
+def _paired_half_edges(f):
+    """Pairs of half-edges on the same undirected edge, for validated faces.
+
+    Returns ``(e, counts, inv, he, h1, h2)``: unique edges, faces per edge,
+    the edge of each half-edge, the half-edges (3F, 2), and the pairs
+    ``(h1[k], h2[k])`` of consecutive half-edges of one edge (an edge with m
+    half-edges gives m - 1 pairs).
+    """
     e, fe, counts = _unique_edges(f)
     inv = fe.ravel()
     order = np.argsort(inv, kind="stable")
-    return e, counts, inv, order
+    same = inv[order[1:]] == inv[order[:-1]]
+    return e, counts, inv, _half_edges(f), order[:-1][same], order[1:][same]
 
 
 def non_manifold_edges(faces):
@@ -77,11 +84,8 @@ def non_manifold_vertices(faces):
     f = as_faces("faces", faces)
     if f.shape[0] == 0:
         return np.zeros(0, np.int64)
-    _, _, inv, order = _grouped_half_edges(f)
-    he = _half_edges(f)
     # Consecutive half-edges of the same undirected edge share both end vertices.
-    same = inv[order[1:]] == inv[order[:-1]]
-    h1, h2 = order[:-1][same], order[1:][same]
+    _, _, _, he, h1, h2 = _paired_half_edges(f)
     # Corner id of the half-edge's start is the half-edge id; of its end, the next corner.
     nxt = lambda h: 3 * (h // 3) + (h % 3 + 1) % 3  # noqa: E731
     a1 = he[h1, 0]
@@ -121,10 +125,7 @@ def inconsistent_edges(faces):
     f = as_faces("faces", faces)
     if f.shape[0] == 0:
         return np.zeros((0, 2), np.int64)
-    e, counts, inv, order = _grouped_half_edges(f)
-    he = _half_edges(f)
-    same = inv[order[1:]] == inv[order[:-1]]
-    h1, h2 = order[:-1][same], order[1:][same]
+    e, counts, inv, he, h1, h2 = _paired_half_edges(f)
     eid = inv[h1]
     bad = (counts[eid] == 2) & (he[h1, 0] == he[h2, 0]) & (e[eid, 0] != e[eid, 1])
     return e[np.unique(eid[bad])]

@@ -43,6 +43,17 @@ def _mesh_arrays(vertices, faces):
     return v, f
 
 
+def _face_data(vertices, faces):
+    """(normals, areas, valid) of every face, from one kernel pass."""
+    v, f = _mesh_arrays(vertices, faces)
+    normals = np.empty((f.shape[0], 3))
+    areas = np.empty(f.shape[0])
+    valid = np.empty(f.shape[0], dtype=bool)
+    if f.shape[0]:
+        _k.face_normals_kernel(v, f, normals, areas, valid)
+    return normals, areas, valid
+
+
 def face_normals(vertices, faces):
     """Unit outward normal of every face.
 
@@ -78,12 +89,7 @@ def face_normals(vertices, faces):
     >>> n, ok
     (array([[0., 0., 1.]]), array([ True]))
     """
-    v, f = _mesh_arrays(vertices, faces)
-    normals = np.empty((f.shape[0], 3))
-    areas = np.empty(f.shape[0])
-    valid = np.empty(f.shape[0], dtype=bool)
-    if f.shape[0]:
-        _k.face_normals_kernel(v, f, normals, areas, valid)
+    normals, _, valid = _face_data(vertices, faces)
     return normals, valid
 
 
@@ -107,13 +113,7 @@ def face_areas(vertices, faces):
     >>> face_areas([[0, 0, 0], [2, 0, 0], [0, 1, 0]], [[0, 1, 2]])
     array([1.])
     """
-    v, f = _mesh_arrays(vertices, faces)
-    normals = np.empty((f.shape[0], 3))
-    areas = np.empty(f.shape[0])
-    valid = np.empty(f.shape[0], dtype=bool)
-    if f.shape[0]:
-        _k.face_normals_kernel(v, f, normals, areas, valid)
-    return areas
+    return _face_data(vertices, faces)[1]
 
 
 def corner_angles(vertices, faces):

@@ -15,9 +15,8 @@ from scipy.spatial import cKDTree
 
 from .._validate import as_scalar
 from . import _topology_kernels as _k
-from .manifold import inconsistent_edges
+from .manifold import inconsistent_edges, _paired_half_edges
 from .mesh import Mesh
-from .topology import _half_edges, _unique_edges
 from .validation import duplicate_faces
 
 __all__ = [
@@ -226,12 +225,9 @@ def remove_duplicate_faces(mesh):
 def _orientation_flips(faces):
     """Flip flags making every orientable edge-connected component consistent."""
     n_faces = faces.shape[0]
-    _, fe, counts = _unique_edges(faces)
-    inv = fe.ravel()
-    he = _half_edges(faces)
-    order = np.argsort(inv, kind="stable")
-    same = (inv[order[1:]] == inv[order[:-1]]) & (counts[inv[order[:-1]]] == 2)
-    h1, h2 = order[:-1][same], order[1:][same]
+    _, counts, inv, he, h1, h2 = _paired_half_edges(faces)
+    manifold = counts[inv[h1]] == 2  # non-manifold edges do not propagate orientation
+    h1, h2 = h1[manifold], h2[manifold]
     f1, f2 = h1 // 3, h2 // 3
     # True when the two faces traverse their shared edge the same way (one must flip).
     must_flip = he[h1, 0] == he[h2, 0]
