@@ -162,3 +162,14 @@ def test_rasterize_bezier_rejects_arguments():
         rasterize_bezier(P, (4, 4), out=np.zeros((3, 4)))
     with pytest.raises(ValueError, match="tolerance"):
         bezier_flatten(P, tolerance=0.0)
+
+
+def test_empty_parameters_give_empty_outputs():
+    P = np.random.default_rng(0).random((4, 3))
+    assert bernstein(3, []).shape == (0, 4)
+    assert bezier_casteljau(P, []).shape == (0, 3)
+    assert bezier_derivative(P, [], order=2).shape == (0, 3)
+
+
+def test_rasterize_curve_outside_the_image_is_blank():
+    assert rasterize_bezier([[-50.0, -50.0], [-10.0, -20.0], [-3.0, -40.0]], (8, 8)).sum() == 0.0

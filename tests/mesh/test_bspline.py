@@ -67,3 +67,11 @@ def test_bspline_rejects_arguments():
         bspline(np.zeros((4, 2, 1)), k, 3, 0.5)
     with pytest.raises(TypeError, match="degree"):
         bspline(P, k, 3.0, 0.5)
+
+
+def test_bspline_empty_parameters_give_empty_outputs():
+    k = uniform_knots(5, 3)
+    P = np.zeros((5, 2))
+    assert bspline(P, k, 3, []).shape == (0, 2)
+    assert bspline_basis(k, 3, []).shape == (0, 5)
+    assert bspline_derivative(P, k, 3, [], order=2).shape == (0, 2)
