@@ -32,25 +32,35 @@ def _header(data, name):
     body = nl + 1 if nl >= 0 else len(data)
     fmt, elements = None, []
     for line in data[:end].decode("ascii", "replace").splitlines()[1:]:
-        p = line.split()
-        if not p or p[0] in ("comment", "obj_info"):
-            continue
-        if p[0] == "format":
-            fmt = p[1]
-        elif p[0] == "element":
-            elements.append((p[1], int(p[2]), []))
-        elif p[0] == "property":
-            if not elements:
-                raise PlyError(f"{name}: property before any element")
-            if p[1] == "list":
-                elements[-1][2].append((p[4], "list", _TYPES[p[2]], _TYPES[p[3]]))
-            else:
-                if p[1] not in _TYPES:
-                    raise PlyError(f"{name}: unknown property type {p[1]!r}")
-                elements[-1][2].append((p[2], _TYPES[p[1]], None, None))
+        try:
+            fmt = _header_line(line.split(), fmt, elements, name)
+        except (KeyError, IndexError, ValueError) as exc:
+            if isinstance(exc, PlyError):
+                raise
+            raise PlyError(f"{name}: malformed PLY header line {line!r}") from None
     if fmt not in ("ascii", "binary_little_endian", "binary_big_endian"):
         raise PlyError(f"{name}: unsupported PLY format {fmt!r}")
     return fmt, elements, body
+
+
+def _header_line(p, fmt, elements, name):
+    """Apply one split header line; return the (possibly updated) format."""
+    if not p or p[0] in ("comment", "obj_info"):
+        return fmt
+    if p[0] == "format":
+        return p[1]
+    if p[0] == "element":
+        elements.append((p[1], int(p[2]), []))
+    elif p[0] == "property":
+        if not elements:
+            raise PlyError(f"{name}: property before any element")
+        if p[1] == "list":
+            elements[-1][2].append((p[4], "list", _TYPES[p[2]], _TYPES[p[3]]))
+        else:
+            if p[1] not in _TYPES:
+                raise PlyError(f"{name}: unknown property type {p[1]!r}")
+            elements[-1][2].append((p[2], _TYPES[p[1]], None, None))
+    return fmt
 
 
 def _read_binary(data, pos, count, props, endian, name, elem):

@@ -270,3 +270,17 @@ def test_obj_round_trip_with_partial_attributes(tmp_path, keep):
         assert (a is None) == (b is None)
         if a is not None:
             np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("header", [
+    "ply\nformat ascii 1.0\nelement vertex x\nend_header\n",
+    "ply\nformat ascii 1.0\nelement vertex 1\nproperty list foo int vertex_indices\nend_header\n",
+    "ply\nformat ascii 1.0\nproperty float x\nend_header\n",
+    "ply\nformat binary_middle_endian 1.0\nend_header\n",
+    "not a ply file\n",
+])
+def test_read_ply_rejects_malformed_header_naming_file(tmp_path, header):
+    path = tmp_path / "bad.ply"
+    path.write_text(header)
+    with pytest.raises(ValueError, match="bad.ply"):
+        read_mesh(path)
