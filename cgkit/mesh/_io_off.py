@@ -19,11 +19,11 @@ def parse_off(text, name, *, triangulate=False):
     """Parse OFF text into a Mesh."""
     lines = [ln.split("#", 1)[0].strip() for ln in text.splitlines()]
     lines = [ln for ln in lines if ln]
-    if not lines or not lines[0].upper().endswith("OFF"):
+    first = lines[0].split() if lines else [""]
+    header, rest = first[0].upper(), first[1:]
+    if not header.endswith("OFF"):
         raise OffError(f"{name}: not an OFF file (missing the 'OFF' header)")
-    header = lines[0].upper()
     colored = header.startswith("C")
-    rest = lines[0][len(header):].split() if len(lines[0]) > len(header) else []
     pos = 1
     try:
         counts = rest if rest else lines[pos].split()

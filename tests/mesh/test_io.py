@@ -284,3 +284,11 @@ def test_read_ply_rejects_malformed_header_naming_file(tmp_path, header):
     path.write_text(header)
     with pytest.raises(ValueError, match="bad.ply"):
         read_mesh(path)
+
+
+def test_read_off_counts_on_header_line_and_rejects_non_off(tmp_path):
+    (tmp_path / "h.off").write_text("OFF 3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+    assert read_mesh(tmp_path / "h.off").n_faces == 1
+    (tmp_path / "x.off").write_text("PLY\n3 1 0\n")
+    with pytest.raises(ValueError, match="x.off"):
+        read_mesh(tmp_path / "x.off")
