@@ -76,13 +76,17 @@ def _plane_part(size_u, size_v, nu, nv, axis, offset=0.0, sign=1.0):
     n_ax = "xyz".index(axis)
     a_ax, b_ax = {0: (1, 2), 1: (2, 0), 2: (0, 1)}[n_ax]
 
+    def coord(t, n, size):
+        # From the integer grid index, so that c(n - i) == -c(i) bit for bit and
+        # cube faces meeting at an edge produce identical positions there.
+        i = np.rint(t * n)
+        return (2.0 * i - n) * size / (2.0 * n)
+
     def surface(U, V):
         P = np.zeros(U.shape + (3,))
-        if sign > 0:
-            P[..., a_ax] = (U - 0.5) * size_u
-        else:  # mirror u so that u x v still turns around the (negative) normal
-            P[..., a_ax] = (0.5 - U) * size_u
-        P[..., b_ax] = (V - 0.5) * size_v
+        # Mirror u on the negative side so that u x v still turns around the normal.
+        P[..., a_ax] = coord(U, nu, size_u) if sign > 0 else -coord(U, nu, size_u)
+        P[..., b_ax] = coord(V, nv, size_v)
         P[..., n_ax] = offset
         N = np.zeros_like(P)
         N[..., n_ax] = sign

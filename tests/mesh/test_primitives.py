@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from cgkit.mesh.primitives import cone, cube, cylinder, icosphere, plane_grid, spherical_uv, torus, uv_sphere
 
@@ -144,3 +145,19 @@ def test_docstring_examples_of_geometry_modules(name):
 
     result = doctest.testmod(importlib.import_module(f"cgkit.mesh.{name}"), optionflags=doctest.NORMALIZE_WHITESPACE)
     assert result.failed == 0 and result.attempted > 0
+
+
+@settings(deadline=None, max_examples=20)
+@given(st.sampled_from(["uv_sphere", "torus", "cylinder", "cone", "icosphere", "cube"]),
+       st.integers(3, 17), st.integers(2, 9), st.floats(0.1, 10.0))
+def test_closed_primitives_watertight_for_any_resolution(kind, a, b, scale):
+    m = {"uv_sphere": lambda: uv_sphere(scale, n_lon=a, n_lat=b),
+         "torus": lambda: torus(scale, scale * 0.3, n_major=a, n_minor=b + 1),
+         "cylinder": lambda: cylinder(scale, 2 * scale, n_segments=a, n_stacks=b),
+         "cone": lambda: cone(scale, scale, n_segments=a, n_stacks=b),
+         "icosphere": lambda: icosphere(scale, level=b % 3),
+         "cube": lambda: cube(scale, resolution=b)}[kind]()
+    _, Fw = weld(m.vertices, m.faces)
+    hist, directed = edge_use(Fw)
+    assert hist.nonzero()[0].tolist() == [2] and directed == 1
+    assert signed_volume(m.vertices, m.faces) > 0
