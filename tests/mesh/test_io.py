@@ -3,6 +3,7 @@ import os
 import numpy as np
 import pytest
 import trimesh
+from hypothesis import HealthCheck, given, settings, strategies as st
 
 from cgkit.mesh import io as mesh_io
 from cgkit.mesh.io import read_mesh, write_mesh
@@ -292,3 +293,17 @@ def test_read_off_counts_on_header_line_and_rejects_non_off(tmp_path):
     (tmp_path / "x.off").write_text("PLY\n3 1 0\n")
     with pytest.raises(ValueError, match="x.off"):
         read_mesh(tmp_path / "x.off")
+
+
+@settings(deadline=None, max_examples=25, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.lists(st.floats(allow_nan=False, allow_infinity=False, width=64), min_size=9, max_size=30),
+       st.sampled_from(["obj", "ply", "off"]))
+def test_round_trip_exact_for_any_finite_floats(tmp_path, values, fmt):
+    n = len(values) // 3
+    V = np.array(values[:3 * n]).reshape(n, 3)
+    F = np.array([[i, (i + 1) % n, (i + 2) % n] for i in range(n)])
+    path = tmp_path / f"h.{fmt}"
+    write_mesh(path, Mesh(V, F))
+    r = read_mesh(path)
+    np.testing.assert_array_equal(r.vertices, V)
+    np.testing.assert_array_equal(r.faces, F)
