@@ -31,6 +31,13 @@ __all__ = ["edge_split_indices", "loop_matrix", "midpoint_matrix", "loop_subdivi
            "midpoint_subdivision", "subdivide"]
 
 
+def _writable(a):
+    # Numba compiles read-only arrays (a Mesh's) as a separate type; hand the
+    # kernels one array type only, so each compiles once.
+    a = np.ascontiguousarray(a)
+    return a if a.flags.writeable else a.copy()
+
+
 def edge_split_indices(faces):
     """Number the undirected edges of a triangle list in first-seen order.
 
@@ -54,7 +61,7 @@ def edge_split_indices(faces):
     Edge ids grow in the order the edges are first met when the faces are read
     row by row and corner by corner; this is libigl's numbering.
     """
-    f = as_faces("faces", faces)
+    f = _writable(as_faces("faces", faces))
     nf = f.shape[0]
     if nf == 0:
         return (np.zeros((0, 3), np.int64), np.zeros((0, 2), np.int64), np.zeros(0, np.int64))
@@ -141,7 +148,7 @@ def _loop_step(X, F, weights):
     eoc, edges, counts = _manifold_edges(F)
     beta, diag, bnd_w, on_bnd = _even_weights(n, edges, counts, weights)
     out = np.empty((n + edges.shape[0], X.shape[1]))
-    loop_step_kernel(np.ascontiguousarray(X), F, eoc, edges, counts, beta, diag, bnd_w, on_bnd, out)
+    loop_step_kernel(_writable(X), _writable(F), eoc, edges, counts, beta, diag, bnd_w, on_bnd, out)
     return out, _split_faces(F, eoc, n)
 
 
