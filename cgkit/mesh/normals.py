@@ -22,8 +22,9 @@ from __future__ import annotations
 import numpy as np
 
 from .._numba import num_threads
-from .._validate import as_faces, as_points, check_choice
+from .._validate import check_choice
 from . import _normals_kernels as _k
+from ._checks import mesh_arrays
 
 __all__ = ["face_normals", "face_areas", "corner_angles", "vertex_normals", "WEIGHTINGS",
            "DEGENERATE_SINE"]
@@ -38,9 +39,7 @@ _PARALLEL_MIN_FACES = 200_000
 
 
 def _mesh_arrays(vertices, faces):
-    v = as_points("vertices", np.reshape(vertices, (-1, 3)) if np.size(vertices) == 0 else vertices, 3)
-    f = as_faces("faces", faces, v.shape[0])
-    return v, f
+    return mesh_arrays(vertices, faces)
 
 
 def _face_data(vertices, faces):

@@ -312,3 +312,68 @@ def test_mesh_normal_properties_use_the_functions():
     np.testing.assert_array_equal(m.face_areas, face_areas(v, f))
     assert m.vertex_normals is m.vertex_normals
     assert not m.vertex_normals.flags.writeable
+
+
+# -- the kernels alone, against a slow numpy reference ------------------------------
+
+def _numpy_vertex_normals(v, f, weighting):
+    p = v[f]
+    c = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    r = np.linalg.norm(c, axis=1)
+    unit = c / r[:, None]
+    if weighting == "uniform":
+        w = np.ones((len(f), 3))
+    elif weighting == "area":
+        w = np.repeat(r[:, None], 3, axis=1)
+    else:
+        def ang(a, b):
+            return np.arctan2(np.linalg.norm(np.cross(a, b), axis=1), np.einsum("ij,ij->i", a, b))
+        w = np.stack([ang(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), ang(p[:, 2] - p[:, 1], p[:, 0] - p[:, 1]),
+                      ang(p[:, 0] - p[:, 2], p[:, 1] - p[:, 2])], axis=1)
+    acc = np.stack([np.bincount(f.ravel(), weights=(w[:, :, None] * unit[:, None, :])[..., k].ravel(),
+                                minlength=len(v)) for k in range(3)], axis=1)
+    return acc / np.linalg.norm(acc, axis=1, keepdims=True)
+
+
+@pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
+def test_vertex_normals_kernels_match_numpy_reference(weighting):
+    from cgkit.mesh import _normals_kernels as k
+
+    v, f = generated()[2][1:]
+    ref = _numpy_vertex_normals(v, f, weighting)
+    code = {"uniform": k.UNIFORM, "area": k.AREA, "angle": k.ANGLE}[weighting]
+    out, valid = np.zeros((len(v), 3)), np.zeros(len(v), bool)
+    k.vertex_normals_kernel(v, f, code, out, valid)
+    np.testing.assert_allclose(out, ref, atol=1e-14)
+    out2, valid2 = np.zeros((len(v), 3)), np.zeros(len(v), bool)
+    k.vertex_normals_parallel_kernel(v, f, code, 3, out2, valid2)
+    np.testing.assert_array_equal(out2, out)
+    assert valid.all() and valid2.all()
+
+
+def test_face_normals_kernel_matches_numpy_reference():
+    from cgkit.mesh import _normals_kernels as k
+
+    v, f = generated()[1][1:]
+    n, a, ok = np.empty((len(f), 3)), np.empty(len(f)), np.empty(len(f), bool)
+    k.face_normals_kernel(v, f, n, a, ok)
+    c = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
+    np.testing.assert_allclose(a, 0.5 * np.linalg.norm(c, axis=1), rtol=1e-15)
+    np.testing.assert_allclose(n, c / np.linalg.norm(c, axis=1, keepdims=True), atol=1e-15)
+    assert ok.all()
+
+
+@settings(deadline=None, max_examples=40)
+@given(st.integers(1, 300), st.integers(0, 2**31), st.sampled_from([np.nan, np.inf, -np.inf, None]))
+def test_fast_mesh_checks_match_numpy(n, seed, bad):
+    from cgkit.mesh import _checks
+
+    rng = np.random.default_rng(seed)
+    x = rng.standard_normal(n) * 10.0 ** rng.integers(-300, 300, n)
+    if bad is not None:
+        x[rng.integers(n)] = bad
+    assert _checks.all_finite_kernel(x.view(np.uint64)) == bool(np.isfinite(x).all())
+    idx = rng.integers(-5, 10**6, n)
+    out = np.empty(2, np.int64)
+    _checks.index_range_kernel(idx, out)
+    assert out.tolist() == [idx.min(), idx.max()]
