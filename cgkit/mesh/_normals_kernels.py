@@ -22,6 +22,43 @@ DEGENERATE_SINE = 16.0 * 2.220446049250313e-16
 _SINE2 = DEGENERATE_SINE * DEGENERATE_SINE
 
 
+# Rational minimax approximation of atan on |x| <= 0.66 (the coefficients of
+# S. Moshier's Cephes library): atan(x) = x + x z P(z) / Q(z), z = x^2.
+_P0, _P1, _P2, _P3, _P4 = (-8.750608600031904122785e-1, -1.615753718733365076637e1,
+                           -7.500855792314704667340e1, -1.228866684490136173410e2,
+                           -6.485021904942025371773e1)
+_Q0, _Q1, _Q2, _Q3, _Q4 = (2.485846490142306297962e1, 1.650270098316988542046e2,
+                           4.328810604912902668951e2, 4.853903996359136964868e2,
+                           1.945506571482613964425e2)
+
+
+@jit
+def angle_weight(r, d):
+    """atan2(r, d) for r > 0, to within 5e-16 absolute, without a libm call.
+
+    Reduces to t = min(r, |d|) / max(r, |d|) in [0, 1], then to |x| <= 0.66
+    with atan(t) = pi/4 + atan((t - 1) / (t + 1)), evaluates the rational
+    approximation, and undoes the reductions by reflection. Inlined into the
+    scatter loop it costs about half of ``math.atan2``; weights only need
+    absolute accuracy, and ``corner_angles`` keeps ``math.atan2``.
+    """
+    ad = abs(d)
+    t = min(r, ad) / max(r, ad)
+    big = t > 0.66
+    x = (t - 1.0) / (t + 1.0) if big else t
+    z = x * x
+    p = (((_P0 * z + _P1) * z + _P2) * z + _P3) * z + _P4
+    q = ((((z + _Q0) * z + _Q1) * z + _Q2) * z + _Q3) * z + _Q4
+    a = x + x * (z * p / q)
+    if big:
+        a += 0.25 * math.pi
+    if r > ad:
+        a = 0.5 * math.pi - a
+    if d < 0.0:
+        a = math.pi - a
+    return a
+
+
 @jit
 def _corner_angles3(ax, ay, az, bx, by, bz, cx, cy, cz, r):
     """Interior angles at a, b, c of one triangle, atan2(|cross|, dot) form.
@@ -123,10 +160,10 @@ def _scatter_faces(vertices, faces, weighting, lo, hi, out):
                 w1 = 1.0
                 w2 = 1.0
             else:
-                # Two atan2 calls; the third angle from the angle sum
-                # (absolute error ~1e-16, all a weight needs).
-                w0 = math.atan2(r, ux * wx + uy * wy + uz * wz)
-                w1 = math.atan2(r, ux * (ux - wx) + uy * (uy - wy) + uz * (uz - wz))
+                # Two angles; the third from the angle sum (absolute error
+                # ~1e-15, all a weight needs).
+                w0 = angle_weight(r, ux * wx + uy * wy + uz * wz)
+                w1 = angle_weight(r, ux * (ux - wx) + uy * (uy - wy) + uz * (uz - wz))
                 w2 = max(math.pi - w0 - w1, 0.0)
             cx *= s
             cy *= s

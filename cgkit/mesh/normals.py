@@ -185,7 +185,9 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
     have no normal and contribute nothing under every weighting (libigl gives
     NaN for a vertex with no other face, and its angle weighting gives NaN
     next to a zero-length edge; here such vertices get 0 and ``valid`` False).
-    Angles are ``atan2(|e1 x e2|, e1 . e2)`` (see :func:`corner_angles`).
+    Angle weights are ``atan2(|e1 x e2|, e1 . e2)`` (see :func:`corner_angles`)
+    evaluated by an inlined rational approximation accurate to 5e-16
+    (absolute), the third angle of a face as pi minus the other two.
     The scatter runs in a numba kernel: serial below 200k faces (a parallel
     region costs more than the work there, and on a loaded machine a whole
     scheduler slice), above that in parallel with each thread owning a range

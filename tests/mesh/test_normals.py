@@ -377,3 +377,15 @@ def test_fast_mesh_checks_match_numpy(n, seed, bad):
     out = np.empty(2, np.int64)
     _checks.index_range_kernel(idx, out)
     assert out.tolist() == [idx.min(), idx.max()]
+
+
+def test_angle_weight_matches_atan2():
+    from cgkit.mesh import _normals_kernels as k
+
+    rng = np.random.default_rng(5)
+    r = np.abs(rng.standard_normal(20000)) * 10.0 ** rng.uniform(-8, 8, 20000)
+    d = rng.standard_normal(20000) * 10.0 ** rng.uniform(-8, 8, 20000)
+    d[:50] = 0.0
+    d[50:100] = r[50:100] * rng.choice([-1.0, 1.0], 50)  # exactly 45 and 135 degrees
+    got = np.array([k.angle_weight(a, b) for a, b in zip(r, d)])
+    np.testing.assert_allclose(got, np.arctan2(r, d), rtol=0, atol=5e-16)
