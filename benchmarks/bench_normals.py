@@ -43,7 +43,6 @@ def main(argv=None) -> Table:
     out_dir = argv[argv.index("--out") + 1] if "--out" in argv else None
 
     import igl
-    import numba
     import trimesh
 
     from cgkit.mesh.normals import vertex_normals
@@ -56,28 +55,18 @@ def main(argv=None) -> Table:
     table = Table(
         "normals_quick" if quick else "normals",
         "Vertex normals: cgkit vs igl.per_vertex_normals and trimesh (fresh mesh each round)",
-        ["faces", "weighting", "cgkit", "cgkit_1thread", "libigl", "trimesh", "ratio_vs_libigl",
-         "ratio_1thread_vs_libigl", "ratio_vs_trimesh", "max_diff_vs_libigl", "target"],
+        ["faces", "weighting", "cgkit", "libigl", "trimesh", "ratio_vs_libigl", "ratio_vs_trimesh",
+         "max_diff_vs_libigl", "target"],
         notes=("Median of interleaved rounds (± half the relative spread). Torus grid with jittered radius. "
                f"Target: ratio_vs_libigl <= {TARGET_RATIO} at ~2M faces; equal to libigl to 1e-12. "
-               "trimesh computes angle weighting only. cgkit_1thread is the same call with numba limited "
-               "to one thread (the serial kernel); libigl uses its own threads either way."),
+               "trimesh computes angle weighting only. cgkit's kernel is serial; libigl uses its own threads "
+               "in parts (per-face normals)."),
     )
     for rows, cols in sizes:
         v, f = torus_grid(rows, cols)
         for weighting, code in igl_w.items():
-            def one_thread():
-                # numba's thread count is per calling thread; restore it after.
-                saved = numba.get_num_threads()
-                numba.set_num_threads(1)
-                try:
-                    return vertex_normals(v, f, weighting=weighting)
-                finally:
-                    numba.set_num_threads(saved)
-
             cands = {
                 "cgkit": lambda: vertex_normals(v, f, weighting=weighting),
-                "cgkit_1thread": one_thread,
                 "libigl": lambda: igl.per_vertex_normals(v, f, code),
             }
             if weighting == "angle":
@@ -88,9 +77,8 @@ def main(argv=None) -> Table:
             ratio = t["cgkit"].ratio_to(t["libigl"])
             big = f.shape[0] >= 1_000_000
             table.add(
-                faces=int(f.shape[0]), weighting=weighting, cgkit=t["cgkit"], cgkit_1thread=t["cgkit_1thread"],
-                libigl=t["libigl"], trimesh=t.get("trimesh", "-"), ratio_vs_libigl=ratio,
-                ratio_1thread_vs_libigl=t["cgkit_1thread"].ratio_to(t["libigl"]),
+                faces=int(f.shape[0]), weighting=weighting, cgkit=t["cgkit"], libigl=t["libigl"],
+                trimesh=t.get("trimesh", "-"), ratio_vs_libigl=ratio,
                 ratio_vs_trimesh=t["cgkit"].ratio_to(t["trimesh"]) if "trimesh" in t else "-",
                 max_diff_vs_libigl=diff,
                 target=("met" if ratio <= TARGET_RATIO and diff <= 1e-12 else "MISSED") if big else "-",

@@ -8,7 +8,7 @@ coordinates.
 
 import math
 
-from .._numba import jit, pjit, prange
+from .._numba import jit
 
 # Weighting codes shared with normals.py.
 UNIFORM = 0
@@ -125,15 +125,10 @@ def corner_angles_kernel(vertices, faces, angles):
 
 
 @jit
-def _scatter_faces(vertices, faces, weighting, lo, hi, out):
-    """Add each face's weighted normal to its corners whose index is in [lo, hi)."""
+def _scatter_faces(vertices, faces, weighting, out):
+    """Add each face's weighted unit normal to the rows of its three vertices."""
     for f in range(faces.shape[0]):
         i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
-        in0 = lo <= i0 < hi
-        in1 = lo <= i1 < hi
-        in2 = lo <= i2 < hi
-        if not (in0 or in1 or in2):
-            continue
         ax, ay, az = vertices[i0, 0], vertices[i0, 1], vertices[i0, 2]
         ux = vertices[i1, 0] - ax
         uy = vertices[i1, 1] - ay
@@ -168,24 +163,21 @@ def _scatter_faces(vertices, faces, weighting, lo, hi, out):
             cx *= s
             cy *= s
             cz *= s
-        if in0:
-            out[i0, 0] += w0 * cx
-            out[i0, 1] += w0 * cy
-            out[i0, 2] += w0 * cz
-        if in1:
-            out[i1, 0] += w1 * cx
-            out[i1, 1] += w1 * cy
-            out[i1, 2] += w1 * cz
-        if in2:
-            out[i2, 0] += w2 * cx
-            out[i2, 1] += w2 * cy
-            out[i2, 2] += w2 * cz
+        out[i0, 0] += w0 * cx
+        out[i0, 1] += w0 * cy
+        out[i0, 2] += w0 * cz
+        out[i1, 0] += w1 * cx
+        out[i1, 1] += w1 * cy
+        out[i1, 2] += w1 * cz
+        out[i2, 0] += w2 * cx
+        out[i2, 1] += w2 * cy
+        out[i2, 2] += w2 * cz
 
 
 @jit
-def _normalize_rows(out, valid, lo, hi):
-    """Normalize rows lo:hi of ``out`` in place; ``valid`` False (row 0) where zero."""
-    for v in range(lo, hi):
+def _normalize_rows(out, valid):
+    """Normalize the rows of ``out`` in place; ``valid`` False (row stays 0) where zero."""
+    for v in range(out.shape[0]):
         sx = out[v, 0]
         sy = out[v, 1]
         sz = out[v, 2]
@@ -201,27 +193,13 @@ def _normalize_rows(out, valid, lo, hi):
 
 @jit
 def vertex_normals_kernel(vertices, faces, weighting, out, valid):
-    """Serial weighted scatter of face normals into ``out`` (zero on entry), then normalize.
+    """Weighted scatter of face normals into ``out`` (zero on entry), then normalize.
 
-    ``valid[v]`` is False where the sum is exactly zero (``out[v]`` stays 0).
+    One serial pass over the faces in order: each vertex sums its faces in
+    face order. ``valid[v]`` is False where the sum is exactly zero (``out[v]``
+    stays 0). A parallel version (threads owning vertex ranges, or face chunks
+    with one accumulator each) was slower on the 2-core shared benchmark
+    machine, where a parallel region waits for its slowest, preempted thread.
     """
-    n = out.shape[0]
-    _scatter_faces(vertices, faces, weighting, 0, n, out)
-    _normalize_rows(out, valid, 0, n)
-
-
-@pjit
-def vertex_normals_parallel_kernel(vertices, faces, weighting, n_chunks, out, valid):
-    """Parallel :func:`vertex_normals_kernel`: chunk ``c`` owns a range of vertices.
-
-    Every chunk scans all faces and adds only to the vertices it owns, so
-    there are no races, no extra accumulators and no reduction, and each
-    vertex sums its faces in face order: the result is bitwise equal to the
-    serial kernel's whatever the thread count. ``out`` must be zero on entry.
-    """
-    n = out.shape[0]
-    for c in prange(n_chunks):
-        lo = c * n // n_chunks
-        hi = (c + 1) * n // n_chunks
-        _scatter_faces(vertices, faces, weighting, lo, hi, out)
-        _normalize_rows(out, valid, lo, hi)
+    _scatter_faces(vertices, faces, weighting, out)
+    _normalize_rows(out, valid)

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._numba import num_threads
 from .._validate import check_choice
 from . import _normals_kernels as _k
 from ._checks import mesh_arrays
@@ -34,8 +33,6 @@ DEGENERATE_SINE = _k.DEGENERATE_SINE
 #: Vertex-normal weightings accepted by :func:`vertex_normals`.
 WEIGHTINGS = ("uniform", "area", "angle")
 _CODES = {"uniform": _k.UNIFORM, "area": _k.AREA, "angle": _k.ANGLE}
-# Below this many faces the serial kernel is faster than a parallel region.
-_PARALLEL_MIN_FACES = 200_000
 
 
 def _mesh_arrays(vertices, faces):
@@ -188,11 +185,9 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
     Angle weights are ``atan2(|e1 x e2|, e1 . e2)`` (see :func:`corner_angles`)
     evaluated by an inlined rational approximation accurate to 5e-16
     (absolute), the third angle of a face as pi minus the other two.
-    The scatter runs in a numba kernel: serial below 200k faces (a parallel
-    region costs more than the work there, and on a loaded machine a whole
-    scheduler slice), above that in parallel with each thread owning a range
-    of vertices. Each vertex sums its faces in face order either way, so the
-    result does not depend on the thread count.
+    The scatter is one serial pass of a numba kernel over the faces (each
+    vertex sums its faces in face order, so results are reproducible bit for
+    bit); no per-face arrays are stored.
 
     Examples
     --------
@@ -208,9 +203,5 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
     valid = np.zeros(n, dtype=bool)
     if f.shape[0] == 0 or n == 0:
         return out, valid
-    chunks = num_threads()
-    if f.shape[0] >= _PARALLEL_MIN_FACES and chunks > 1:
-        _k.vertex_normals_parallel_kernel(v, f, code, chunks, out, valid)
-    else:
-        _k.vertex_normals_kernel(v, f, code, out, valid)
+    _k.vertex_normals_kernel(v, f, code, out, valid)
     return out, valid

@@ -5,7 +5,6 @@ import trimesh
 from hypothesis import given, settings, strategies as st
 
 from cgkit.mesh import Mesh, corner_angles, face_areas, face_normals, vertex_normals
-from cgkit.mesh import normals as normals_module
 from tests.mesh._mesh_cases import PYVISTA_NEEDS_NETWORK, PYVISTA_OFFLINE, generated, icosphere, pyvista_mesh
 
 IGL_WEIGHTING = {
@@ -119,16 +118,6 @@ def test_face_normals_and_areas_match_igl(case):
 def test_corner_angles_matches_igl(case):
     _, v, f = case
     np.testing.assert_allclose(corner_angles(v, f), igl.internal_angles(v, f), rtol=0, atol=1e-12)
-
-
-def test_parallel_kernel_equals_serial_bitwise(monkeypatch):
-    v, f = icosphere(3)
-    serial = {w: vertex_normals(v, f, weighting=w)[0] for w in IGL_WEIGHTING}
-    monkeypatch.setattr(normals_module, "_PARALLEL_MIN_FACES", 64)
-    for chunks in (2, 3, 7):  # whatever the machine's thread count
-        monkeypatch.setattr(normals_module, "num_threads", lambda: chunks)
-        for w, ref in serial.items():
-            np.testing.assert_array_equal(vertex_normals(v, f, weighting=w)[0], ref)
 
 
 # -- hard cases -----------------------------------------------------------------
@@ -345,10 +334,7 @@ def test_vertex_normals_kernels_match_numpy_reference(weighting):
     out, valid = np.zeros((len(v), 3)), np.zeros(len(v), bool)
     k.vertex_normals_kernel(v, f, code, out, valid)
     np.testing.assert_allclose(out, ref, atol=1e-14)
-    out2, valid2 = np.zeros((len(v), 3)), np.zeros(len(v), bool)
-    k.vertex_normals_parallel_kernel(v, f, code, 3, out2, valid2)
-    np.testing.assert_array_equal(out2, out)
-    assert valid.all() and valid2.all()
+    assert valid.all()
 
 
 def test_face_normals_kernel_matches_numpy_reference():
