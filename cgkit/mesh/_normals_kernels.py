@@ -8,6 +8,8 @@ coordinates.
 
 import math
 
+import numpy as np
+
 from .._numba import jit
 
 # Weighting codes shared with normals.py.
@@ -128,7 +130,9 @@ def corner_angles_kernel(vertices, faces, angles):
 def _scatter_faces(vertices, faces, weighting, out):
     """Add each face's weighted unit normal to the rows of its three vertices."""
     for f in range(faces.shape[0]):
-        i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
+        # Validated indices are non-negative: unsigned ones spare numba's
+        # negative-index wraparound on every one of the 18 row accesses.
+        i0, i1, i2 = np.uint64(faces[f, 0]), np.uint64(faces[f, 1]), np.uint64(faces[f, 2])
         ax, ay, az = vertices[i0, 0], vertices[i0, 1], vertices[i0, 2]
         ux = vertices[i1, 0] - ax
         uy = vertices[i1, 1] - ay
