@@ -71,7 +71,9 @@ def main(argv=None) -> Table:
             }
             if weighting == "angle":
                 cands["trimesh"] = lambda: trimesh.Trimesh(v, f, process=False).vertex_normals
-            t = compare(cands, repeats=repeats, warmup=1)
+            # small cases take milliseconds: more rounds steady their medians
+            rounds = repeats if quick or f.shape[0] > 500_000 else 3 * repeats
+            t = compare(cands, repeats=rounds, warmup=1)
             ours, valid = vertex_normals(v, f, weighting=weighting)
             diff = float(np.abs(ours[valid] - igl.per_vertex_normals(v, f, code)[valid]).max())
             ratio = t["cgkit"].ratio_to(t["libigl"])
