@@ -145,23 +145,23 @@ class Mesh:
 
     # -- derived geometry ---------------------------------------------------
     @cached_property
-    def _face_normals_valid(self):
-        return _frozen(*_normals.face_normals(self.vertices, self.faces))
+    def _face_data(self):
+        return _frozen(*_normals._face_data(self.vertices, self.faces))
 
     @cached_property
     def face_normals(self) -> np.ndarray:
         """(F, 3) unit face normals, zero for degenerate faces (:func:`face_normals`)."""
-        return self._face_normals_valid[0]
+        return self._face_data[0]
 
     @cached_property
     def face_valid(self) -> np.ndarray:
         """(F,) bool, False for degenerate (zero-area to rounding) faces."""
-        return self._face_normals_valid[1]
+        return self._face_data[2]
 
     @cached_property
     def face_areas(self) -> np.ndarray:
         """(F,) face areas (:func:`face_areas`)."""
-        return _frozen(_normals.face_areas(self.vertices, self.faces))
+        return self._face_data[1]
 
     @cached_property
     def area(self) -> float:
