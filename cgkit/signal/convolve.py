@@ -1,0 +1,320 @@
+"""2D convolution of images with boundary modes and four methods.
+
+``convolve(image, kernel)`` computes ``out[y, x] = sum_{i, j} k[i, j]
+ext[y - (i - cy), x - (j - cx)]`` with the kernel center ``(cy, cx) =
+(Ly // 2, Lx // 2)`` (see :mod:`cgkit.signal.kernels`), where ``ext`` is the
+image extended by ``mode`` (see the table in ``_boundary.py``, repeated in
+:func:`convolve`'s Notes). ``correlate`` is the same without the flip.
+
+Methods: 'direct' (the double sum, parallel over rows), 'separable' (two 1D
+passes for a rank-1 kernel, running sums for box factors), 'fft' (the
+convolution theorem on the mode-extended image, multi-threaded scipy.fft),
+and 'auto', which picks by :func:`convolution_cost`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.fft as sfft
+
+from .._validate import as_image, check_choice, check_finite
+from . import _convolve_kernels as _k
+from ._boundary import MODE_CODE, MODES, NUMPY_PAD_MODE
+
+__all__ = ["convolve", "correlate", "separate_kernel", "convolution_cost", "choose_method",
+           "METHODS"]
+
+METHODS = ("direct", "separable", "fft", "auto")
+
+# Cost model, seconds per unit, fitted on the benchmark machine (2 cores):
+# direct and separable: per output sample per tap; box: per sample per pass;
+# fft: per point per log2(points) of each of the three transforms + product.
+_COST = {
+    "tap": {np.float32: 0.55e-9, np.float64: 0.95e-9},
+    "row": {np.float32: 2.0e-9, np.float64: 2.5e-9},
+    "box": {np.float32: 2.5e-9, np.float64: 3.0e-9},
+    "fft": {np.float32: 0.55e-9, np.float64: 0.8e-9},
+}
+
+
+# ----------------------------------------------------------------- kernel handling
+def _as_kernel(kernel):
+    """Return ``(K2d, factors)``; ``factors`` is ``(ky, kx)`` when given as a pair."""
+    if isinstance(kernel, (tuple, list)) and len(kernel) == 2 and all(
+            np.ndim(k) == 1 for k in kernel):
+        ky, kx = (np.asarray(k, dtype=np.float64) for k in kernel)
+        for name, k in (("kernel[0]", ky), ("kernel[1]", kx)):
+            if k.dtype.kind not in "f" or k.size == 0:
+                raise ValueError(f"`{name}` must be a non-empty 1D array of numbers")
+            check_finite(name, k)
+        return np.outer(ky, kx), (ky, kx)
+    try:
+        k = np.asarray(kernel, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"`kernel` must be a 2D array of numbers or a pair of 1D arrays; {exc}") from None
+    if k.ndim != 2 or k.size == 0:
+        raise ValueError(
+            f"`kernel` must be a non-empty 2D array (Ly, Lx) or a pair (ky, kx) of 1D arrays; "
+            f"got shape {k.shape}")
+    check_finite("kernel", k)
+    return np.ascontiguousarray(k), None
+
+
+def separate_kernel(kernel, *, rtol: float = 1e-13):
+    """Factor a rank-1 2D kernel as ``outer(ky, kx)``, or return None.
+
+    Parameters
+    ----------
+    kernel : array_like, shape (Ly, Lx)
+    rtol : float
+        Largest accepted ``max|K - outer(ky, kx)| / max|K|``.
+
+    Returns
+    -------
+    (ndarray (Ly,), ndarray (Lx,)) or None
+        ``kx`` is scaled so that its entry in the column of the largest
+        ``|K|`` is 1 (a box factor therefore comes out with exactly equal taps).
+    """
+    k = np.asarray(kernel, dtype=np.float64)
+    amax = np.abs(k).max() if k.size else 0.0
+    if amax == 0.0:
+        return np.zeros(k.shape[0]), np.zeros(k.shape[1])
+    p, q = np.unravel_index(np.argmax(np.abs(k)), k.shape)
+    ky = k[:, q].copy()
+    kx = k[p, :] / k[p, q]
+    if np.abs(k - np.outer(ky, kx)).max() <= rtol * amax:
+        return ky, kx
+    return None
+
+
+def _trim(taps: np.ndarray, center: int):
+    """Drop zero taps at both ends, keeping track of the center."""
+    nz = np.flatnonzero(taps)
+    if nz.size == 0:
+        return taps[:1] * 0.0, 0
+    a, b = nz[0], nz[-1] + 1
+    return taps[a:b], center - a
+
+
+# ----------------------------------------------------------------- cost model
+def convolution_cost(shape, kernel_shape, method: str, *, dtype=np.float64, separable: bool = True,
+                     box: tuple = (False, False)) -> float:
+    """Predicted seconds of one convolution by ``method`` (the model behind 'auto').
+
+    Parameters
+    ----------
+    shape : tuple of int
+        Image shape (H, W) or (H, W, C).
+    kernel_shape : (int, int)
+        (Ly, Lx) after trimming zero border taps.
+    method : {'direct', 'separable', 'fft'}
+    dtype : {numpy.float32, numpy.float64}
+    separable : bool
+        Whether the kernel is rank 1 ('separable' costs infinity otherwise).
+    box : (bool, bool)
+        Whether the y and x factors are box kernels (running sums).
+
+    Returns
+    -------
+    float
+        Predicted time in seconds (a model: only its ranking matters).
+
+    Notes
+    -----
+    With ``n = H W C`` output samples: direct costs ``n (Ly Lx c_tap + Ly c_row)``;
+    separable costs ``n (c_y + c_x)``, each ``c = L c_tap + c_row`` or ``c_box``
+    for a box factor; fft costs ``C * 3 N log2 N c_fft`` on the padded size
+    ``N = next_fast_len(H + Ly - 1) * next_fast_len(W + Lx - 1)``. The constants
+    were fitted to the benchmark machine's timings (``bench_convolve``).
+    """
+    dt = np.float32 if np.dtype(dtype) == np.float32 else np.float64
+    h, w = shape[0], shape[1]
+    c = shape[2] if len(shape) > 2 else 1
+    ly, lx = kernel_shape
+    n = float(h * w * c)
+    tap, row, boxc, fft = (_COST[k][dt] for k in ("tap", "row", "box", "fft"))
+    if method == "direct":
+        return n * (ly * lx * tap + ly * row)
+    if method == "separable":
+        if not separable:
+            return float("inf")
+        cy = boxc if box[0] else ly * tap + row
+        cx = boxc if box[1] else lx * tap + row
+        return n * (cy + cx)
+    ny = sfft.next_fast_len(h + ly - 1, True)
+    nx = sfft.next_fast_len(w + lx - 1, True)
+    npts = float(ny * nx)
+    return c * 3.0 * npts * np.log2(max(npts, 2.0)) * fft + n * row
+
+
+def choose_method(shape, kernel_shape, *, dtype=np.float64, separable: bool = True,
+                  box: tuple = (False, False)) -> str:
+    """The method 'auto' uses: the cheapest of 'direct', 'separable', 'fft' by the cost model."""
+    costs = {m: convolution_cost(shape, kernel_shape, m, dtype=dtype, separable=separable, box=box)
+             for m in ("separable", "direct", "fft")}
+    return min(costs, key=costs.get)
+
+
+# ----------------------------------------------------------------- methods
+def _run_direct(img, wts, oy, ox, code, out):
+    wts = np.ascontiguousarray(wts, dtype=img.dtype)
+    for ch in range(img.shape[0]):
+        _k.correlate2d_kernel(img[ch], wts, oy, ox, code, out[ch])
+
+
+def _pass(src, taps, off, code, out, axis):
+    if taps.shape[0] > 1 and np.all(taps == taps[0]):
+        # a box factor: running sums, then rescale from the mean to the taps' sum
+        kern = _k.box_cols_kernel if axis == 0 else _k.box_rows_kernel
+        kern(src, taps.shape[0], off, code, out)
+        scale = taps[0] * taps.shape[0]
+        if scale != 1.0:
+            out *= out.dtype.type(scale)
+    else:
+        kern = _k.correlate_cols_kernel if axis == 0 else _k.correlate_rows_kernel
+        kern(src, np.ascontiguousarray(taps, dtype=src.dtype), off, code, out)
+
+
+def _run_separable(img, wy, oy, wx, ox, code, out):
+    tmp = np.empty(img.shape[1:], dtype=img.dtype)
+    for ch in range(img.shape[0]):
+        _pass(img[ch], wx, ox, code, tmp, axis=1)
+        _pass(tmp, wy, oy, code, out[ch], axis=0)
+
+
+def _run_fft(img, conv_kernel, factors, oy, ox, mode):
+    """``img`` is (C, H, W); ``conv_kernel`` is the kernel in convolution orientation."""
+    c, h, w = img.shape
+    ly, lx = conv_kernel.shape
+    ny = sfft.next_fast_len(h + ly - 1, True)
+    nx = sfft.next_fast_len(w + lx - 1, True)
+    if mode == "zero":
+        src, sy, sx = img, ly - 1 - oy, lx - 1 - ox
+    else:
+        pad = ((0, 0), (oy, ly - 1 - oy), (ox, lx - 1 - ox))
+        src, sy, sx = np.pad(img, pad, mode=NUMPY_PAD_MODE[mode]), ly - 1, lx - 1
+    cdt = np.complex64 if img.dtype == np.float32 else np.complex128
+    if factors is not None:
+        fy = sfft.fft(factors[0], n=ny)
+        fx = sfft.rfft(factors[1], n=nx)
+        spec_k = (fy[:, None] * fx[None, :]).astype(cdt)
+    else:
+        spec_k = sfft.fft(sfft.rfft(conv_kernel, n=nx, axis=1), n=ny, axis=0).astype(cdt)
+    spec = sfft.rfftn(src, s=(ny, nx), axes=(1, 2), workers=-1)
+    spec *= spec_k
+    full = sfft.irfftn(spec, s=(ny, nx), axes=(1, 2), workers=-1)
+    return full[:, sy:sy + h, sx:sx + w]
+
+
+def _filter(image, kernel, mode, method, flip, name="image"):
+    # 1. validate everything before any compute
+    arr = np.asarray(image) if not isinstance(image, np.ndarray) else image
+    dtype = np.float32 if getattr(arr, "dtype", None) == np.float32 else np.float64
+    img = as_image(name, image, dtype=dtype, allow_empty=True)
+    k2, factors = _as_kernel(kernel)
+    check_choice("mode", mode, MODES)
+    check_choice("method", method, METHODS)
+    if factors is None and method in ("separable", "auto"):
+        factors = separate_kernel(k2)
+        if factors is None and method == "separable":
+            raise ValueError("`method`='separable' needs a rank-1 kernel; this `kernel` is not separable")
+    if img.size == 0:
+        return img.copy()
+    # 2. correlation form: out = sum w[i, j] ext[y + i - oy, x + j - ox]
+    ly, lx = k2.shape
+    cy, cx = ly // 2, lx // 2
+    if flip:  # convolve: weights are the flipped kernel
+        wts, oy, ox = k2[::-1, ::-1], ly - 1 - cy, lx - 1 - cx
+        wfac = None if factors is None else (factors[0][::-1], factors[1][::-1])
+    else:
+        wts, oy, ox = k2, cy, cx
+        wfac = factors
+    if wfac is not None:
+        (wy, oy1), (wx, ox1) = _trim(wfac[0], oy), _trim(wfac[1], ox)
+    chans = img[None] if img.ndim == 2 else np.ascontiguousarray(np.moveaxis(img, 2, 0))
+    # 3. pick the method
+    if method == "auto":
+        ks = (wy.shape[0], wx.shape[0]) if wfac is not None else (ly, lx)
+        box = (wfac is not None and wy.size > 1 and bool(np.all(wy == wy[0])),
+               wfac is not None and wx.size > 1 and bool(np.all(wx == wx[0])))
+        method = choose_method(img.shape, ks, dtype=dtype, separable=wfac is not None, box=box)
+    # 4. compute
+    if method == "fft":
+        conv_k = wts[::-1, ::-1]
+        conv_f = None if wfac is None else (wfac[0][::-1], wfac[1][::-1])
+        res = _run_fft(chans, np.ascontiguousarray(conv_k), conv_f, oy, ox, mode)
+    else:
+        res = np.empty_like(chans)
+        if method == "separable":
+            _run_separable(chans, wy, oy1, wx, ox1, MODE_CODE[mode], res)
+        else:
+            _run_direct(chans, wts, oy, ox, MODE_CODE[mode], res)
+    res = res.astype(dtype, copy=False)
+    return res[0] if img.ndim == 2 else np.ascontiguousarray(np.moveaxis(res, 0, 2))
+
+
+def convolve(image, kernel, *, mode: str = "mirror", method: str = "auto") -> np.ndarray:
+    """Convolve an image with a 2D kernel.
+
+    Parameters
+    ----------
+    image : array_like, shape (H, W) or (H, W, C)
+        Finite values. float32 input stays float32; anything else becomes float64.
+        Empty images (H or W zero) give an empty result of the same shape.
+    kernel : array_like, shape (Ly, Lx), or pair (ky, kx) of 1D arrays
+        The kernel (any size, even sizes centered at ``L // 2``); a pair means
+        the separable kernel ``outer(ky, kx)``.
+    mode : {'mirror', 'zero', 'clamp', 'wrap'}
+        How the image extends past its border (see Notes).
+    method : {'auto', 'direct', 'separable', 'fft'}
+        'separable' requires a rank-1 kernel (tested with :func:`separate_kernel`);
+        'auto' picks by :func:`convolution_cost`.
+
+    Returns
+    -------
+    ndarray, same shape as ``image``
+
+    Raises
+    ------
+    ValueError
+        Non-finite image or kernel values, wrong shapes, unknown mode or
+        method, 'separable' with a non-separable kernel.
+
+    Notes
+    -----
+    ``out[y, x] = sum_{i, j} k[i, j] ext[y - i + Ly // 2, x - j + Lx // 2]``,
+    identical to ``scipy.ndimage.convolve(image, k, mode=..., origin=0)``.
+    Modes and their scipy.ndimage names: 'zero' = 'constant' (cval 0),
+    'clamp' = 'nearest', 'wrap' = 'wrap', 'mirror' = 'reflect' (``dcba|abcd``,
+    the edge pixel repeated, the reflection about the pixel border). scipy's
+    'mirror' (``dcb|abcd``, edge not repeated) is not a cgkit mode. Kernels
+    larger than the image extend the image as often as needed.
+
+    The 'fft' method uses the convolution theorem on the image extended by
+    ``mode`` and padded to a fast length (any size works, primes included);
+    it is exact to rounding (about 1e-15 relative in float64, 1e-6 in float32).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cgkit.signal.kernels import box_kernel
+    >>> img = np.zeros((3, 3)); img[1, 1] = 9.0
+    >>> convolve(img, box_kernel(3), mode="zero")
+    array([[1., 1., 1.],
+           [1., 1., 1.],
+           [1., 1., 1.]])
+    """
+    return _filter(image, kernel, mode, method, flip=True)
+
+
+def correlate(image, kernel, *, mode: str = "mirror", method: str = "auto") -> np.ndarray:
+    """Correlate an image with a 2D kernel (convolution without the flip).
+
+    Parameters and Returns are those of :func:`convolve`.
+
+    Notes
+    -----
+    ``out[y, x] = sum_{i, j} k[i, j] ext[y + i - Ly // 2, x + j - Lx // 2]``,
+    identical to ``scipy.ndimage.correlate(image, k, mode=..., origin=0)``.
+    """
+    return _filter(image, kernel, mode, method, flip=False)
