@@ -45,9 +45,44 @@ def extend_index_kernel(i, n, mode):
 def _extend_row(src_row, off, length, mode, buf):
     """``buf[m] = ext[m - off]`` for m < length (one row, extended by ``mode``)."""
     n = src_row.shape[0]
-    for m in range(length):
+    lo = min(max(off, 0), length)          # buf[lo:hi] is a plain copy of the row
+    hi = max(lo, min(off + n, length))
+    for m in range(lo, hi):
+        buf[m] = src_row[m - off]
+    for m in range(lo):
         k = extend_index_kernel(m - off, n, mode)
         buf[m] = src_row[k] if k >= 0 else 0.0
+    for m in range(hi, length):
+        k = extend_index_kernel(m - off, n, mode)
+        buf[m] = src_row[k] if k >= 0 else 0.0
+
+
+@jit
+def _axpy_taps(row, buf, taps, w):
+    """``row[x] = sum_j taps[j] buf[x + j]``: the first sweep takes the 1-4 leading
+    taps and writes, every later sweep adds four taps (few stores per tap)."""
+    L = taps.shape[0]
+    head = L - 4 * ((L - 1) // 4)
+    if head == 1:
+        t0 = taps[0]
+        for x in range(w):
+            row[x] = t0 * buf[x]
+    elif head == 2:
+        t0, t1 = taps[0], taps[1]
+        for x in range(w):
+            row[x] = t0 * buf[x] + t1 * buf[x + 1]
+    elif head == 3:
+        t0, t1, t2 = taps[0], taps[1], taps[2]
+        for x in range(w):
+            row[x] = (t0 * buf[x] + t1 * buf[x + 1]) + t2 * buf[x + 2]
+    else:
+        t0, t1, t2, t3 = taps[0], taps[1], taps[2], taps[3]
+        for x in range(w):
+            row[x] = (t0 * buf[x] + t1 * buf[x + 1]) + (t2 * buf[x + 2] + t3 * buf[x + 3])
+    for j in range(head, L, 4):
+        t0, t1, t2, t3 = taps[j], taps[j + 1], taps[j + 2], taps[j + 3]
+        for x in range(w):
+            row[x] += (t0 * buf[x + j] + t1 * buf[x + j + 1]) + (t2 * buf[x + j + 2] + t3 * buf[x + j + 3])
 
 
 @pjit
@@ -58,13 +93,7 @@ def correlate_rows_kernel(src, taps, off, mode, out):
     for y in prange(h):
         buf = np.empty(w + L - 1, dtype=src.dtype)
         _extend_row(src[y], off, w + L - 1, mode, buf)
-        row = out[y]
-        row[:] = 0.0
-        for j in range(L):
-            t = taps[j]
-            if t != 0.0:
-                for x in range(w):
-                    row[x] += t * buf[x + j]
+        _axpy_taps(out[y], buf, taps, w)
 
 
 @pjit
@@ -75,13 +104,34 @@ def correlate_cols_kernel(src, taps, off, mode, out):
     for y in prange(h):
         row = out[y]
         row[:] = 0.0
-        for i in range(L):
-            t = taps[i]
-            r = extend_index_kernel(y + i - off, h, mode)
-            if r >= 0 and t != 0.0:
-                s = src[r]
+        i = 0
+        while i + 4 <= L:
+            r0 = extend_index_kernel(y + i - off, h, mode)
+            r1 = extend_index_kernel(y + i + 1 - off, h, mode)
+            r2 = extend_index_kernel(y + i + 2 - off, h, mode)
+            r3 = extend_index_kernel(y + i + 3 - off, h, mode)
+            if r0 >= 0 and r1 >= 0 and r2 >= 0 and r3 >= 0:
+                s0, s1, s2, s3 = src[r0], src[r1], src[r2], src[r3]
+                t0, t1, t2, t3 = taps[i], taps[i + 1], taps[i + 2], taps[i + 3]
                 for x in range(w):
-                    row[x] += t * s[x]
+                    row[x] += (t0 * s0[x] + t1 * s1[x]) + (t2 * s2[x] + t3 * s3[x])
+            else:
+                for q in range(4):
+                    r = extend_index_kernel(y + i + q - off, h, mode)
+                    if r >= 0:
+                        t = taps[i + q]
+                        sq = src[r]
+                        for x in range(w):
+                            row[x] += t * sq[x]
+            i += 4
+        while i < L:
+            r = extend_index_kernel(y + i - off, h, mode)
+            if r >= 0:
+                t = taps[i]
+                sq = src[r]
+                for x in range(w):
+                    row[x] += t * sq[x]
+            i += 1
 
 
 @pjit
@@ -142,6 +192,7 @@ def correlate2d_kernel(src, wts, oy, ox, mode, out):
     ly, lx = wts.shape
     for y in prange(h):
         buf = np.empty(w + lx - 1, dtype=src.dtype)
+        acc = np.empty(w, dtype=src.dtype)
         row = out[y]
         row[:] = 0.0
         for i in range(ly):
@@ -149,8 +200,6 @@ def correlate2d_kernel(src, wts, oy, ox, mode, out):
             if r < 0:
                 continue
             _extend_row(src[r], ox, w + lx - 1, mode, buf)
-            for j in range(lx):
-                t = wts[i, j]
-                if t != 0.0:
-                    for x in range(w):
-                        row[x] += t * buf[x + j]
+            _axpy_taps(acc, buf, wts[i], w)
+            for x in range(w):
+                row[x] += acc[x]

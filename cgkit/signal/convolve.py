@@ -21,7 +21,7 @@ from .._validate import as_image, check_choice, check_finite
 from . import _convolve_kernels as _k
 from ._boundary import MODE_CODE, MODES, NUMPY_PAD_MODE
 
-__all__ = ["convolve", "correlate", "separate_kernel", "convolution_cost", "choose_method",
+__all__ = ["convolve", "correlate", "gaussian_blur", "box_blur", "separate_kernel", "convolution_cost", "choose_method",
            "METHODS"]
 
 METHODS = ("direct", "separable", "fft", "auto")
@@ -193,15 +193,18 @@ def _run_fft(img, conv_kernel, factors, oy, ox, mode):
     else:
         pad = ((0, 0), (oy, ly - 1 - oy), (ox, lx - 1 - ox))
         src, sy, sx = np.pad(img, pad, mode=NUMPY_PAD_MODE[mode]), ly - 1, lx - 1
-    cdt = np.complex64 if img.dtype == np.float32 else np.complex128
+    rdt = img.dtype  # float32 images use single-precision transforms throughout
     if factors is not None:
-        fy = sfft.fft(factors[0], n=ny)
-        fx = sfft.rfft(factors[1], n=nx)
-        spec_k = (fy[:, None] * fx[None, :]).astype(cdt)
+        # the spectrum of outer(ky, kx) is the outer product of the 1D spectra
+        fy = sfft.fft(factors[0].astype(rdt), n=ny)
+        fx = sfft.rfft(factors[1].astype(rdt), n=nx)
+        spec_k = fy[:, None] * fx[None, :]
     else:
-        spec_k = sfft.fft(sfft.rfft(conv_kernel, n=nx, axis=1), n=ny, axis=0).astype(cdt)
+        # rows first: only Ly rows are nonzero, so this is a pruned 2D transform
+        spec_k = sfft.fft(sfft.rfft(conv_kernel.astype(rdt), n=nx, axis=1, workers=-1),
+                          n=ny, axis=0, workers=-1)
     spec = sfft.rfftn(src, s=(ny, nx), axes=(1, 2), workers=-1)
-    spec *= spec_k
+    np.multiply(spec, spec_k, out=spec)
     full = sfft.irfftn(spec, s=(ny, nx), axes=(1, 2), workers=-1)
     return full[:, sy:sy + h, sx:sx + w]
 
@@ -214,7 +217,7 @@ def _filter(image, kernel, mode, method, flip, name="image"):
     k2, factors = _as_kernel(kernel)
     check_choice("mode", mode, MODES)
     check_choice("method", method, METHODS)
-    if factors is None and method in ("separable", "auto"):
+    if factors is None and method in ("separable", "auto", "fft"):
         factors = separate_kernel(k2)
         if factors is None and method == "separable":
             raise ValueError("`method`='separable' needs a rank-1 kernel; this `kernel` is not separable")
@@ -318,3 +321,65 @@ def correlate(image, kernel, *, mode: str = "mirror", method: str = "auto") -> n
     identical to ``scipy.ndimage.correlate(image, k, mode=..., origin=0)``.
     """
     return _filter(image, kernel, mode, method, flip=False)
+
+
+def gaussian_blur(image, sigma: float, *, mode: str = "mirror", truncate: float = 4.0,
+                  method: str = "auto") -> np.ndarray:
+    """Blur an image with a separable Gaussian of standard deviation ``sigma`` pixels.
+
+    Parameters
+    ----------
+    image : array_like, shape (H, W) or (H, W, C)
+    sigma : float
+        Standard deviation in pixels, ``>= 0``; ``sigma`` with
+        ``truncate * sigma < 0.5`` (including 0) returns a copy of the image.
+    mode : {'mirror', 'zero', 'clamp', 'wrap'}
+    truncate : float
+        The kernel radius is ``int(truncate * sigma + 0.5)`` (scipy.ndimage's and
+        skimage.filters.gaussian's rule), capped per axis at the image size.
+    method : {'auto', 'direct', 'separable', 'fft'}
+
+    Returns
+    -------
+    ndarray, same shape as ``image``
+
+    Notes
+    -----
+    Equal to ``scipy.ndimage.gaussian_filter(image, sigma, mode=SCIPY_MODE[mode],
+    truncate=truncate)`` (per channel) whenever the radius is below the image
+    size. For huge sigma the radius is capped at ``H`` (rows) and ``W``
+    (columns): a longer kernel would only revisit extended pixels, and the cap
+    keeps time and memory bounded. As ``sigma -> inf`` the capped kernel tends
+    to the box of ``2 H + 1`` by ``2 W + 1`` taps.
+    """
+    img = as_image("image", image, dtype=np.float32 if np.asarray(image).dtype == np.float32
+                   else np.float64, allow_empty=True)
+    from .kernels import gaussian_kernel, gaussian_radius
+    r = gaussian_radius(sigma, truncate)
+    ky = gaussian_kernel(sigma, radius=min(r, img.shape[0]), ndim=1)
+    kx = gaussian_kernel(sigma, radius=min(r, img.shape[1]), ndim=1)
+    return convolve(img, (ky, kx), mode=mode, method=method)
+
+
+def box_blur(image, size: int = 3, *, mode: str = "mirror", method: str = "auto") -> np.ndarray:
+    """Average over a ``size`` x ``size`` window (the course's box filter for ``size = 3``).
+
+    Parameters
+    ----------
+    image : array_like, shape (H, W) or (H, W, C)
+    size : int
+        Window size. The window covers ``x - size // 2 ... x + (size - 1) // 2``
+        (the box is applied by :func:`correlate`), exactly like
+        ``scipy.ndimage.uniform_filter``; for odd sizes this is also
+        ``convolve(image, box_kernel(size))``, for even sizes that convolution's
+        window is shifted by one pixel (``x - (size - 1) // 2 ... x + size // 2``).
+    mode, method
+        As in :func:`convolve`.
+
+    Returns
+    -------
+    ndarray, same shape as ``image``
+    """
+    from .kernels import box_kernel
+    k = box_kernel(size, ndim=1)
+    return correlate(image, (k, k), mode=mode, method=method)
