@@ -147,12 +147,41 @@ def convolution_cost(shape, kernel_shape, method: str, *, dtype=np.float64, sepa
     return c * 3.0 * npts * np.log2(max(npts, 2.0)) * fft + n * row
 
 
-def choose_method(shape, kernel_shape, *, dtype=np.float64, separable: bool = True,
-                  box: tuple = (False, False)) -> str:
-    """The method 'auto' uses: the cheapest of 'direct', 'separable', 'fft' by the cost model."""
-    costs = {m: convolution_cost(shape, kernel_shape, m, dtype=dtype, separable=separable, box=box)
+def _auto(shape, ly, lx, wfac, dtype) -> str:
+    """Cheapest method by the cost model; ``wfac`` are the (trimmed) 1D factors or None."""
+    if wfac is None:
+        sep, ks, box = False, (ly, lx), (False, False)
+    else:
+        sep, ks = True, (wfac[0].shape[0], wfac[1].shape[0])
+        box = (_use_running_sum(wfac[0]), _use_running_sum(wfac[1]))
+    costs = {m: convolution_cost(shape, ks, m, dtype=dtype, separable=sep, box=box)
              for m in ("separable", "direct", "fft")}
     return min(costs, key=costs.get)
+
+
+def choose_method(shape, kernel, *, dtype=np.float64) -> str:
+    """The method ``method='auto'`` uses for an image of ``shape`` and this ``kernel``.
+
+    Parameters
+    ----------
+    shape : tuple of int
+        (H, W) or (H, W, C).
+    kernel : array_like, shape (Ly, Lx), or pair (ky, kx) of 1D arrays
+    dtype : {numpy.float32, numpy.float64}
+
+    Returns
+    -------
+    {'direct', 'separable', 'fft'}
+        The cheapest by :func:`convolution_cost`, after testing the kernel for
+        rank 1, trimming zero border taps and spotting box factors.
+    """
+    k2, factors = _as_kernel(kernel)
+    if factors is None:
+        factors = separate_kernel(k2)
+    ly, lx = k2.shape
+    wfac = None if factors is None else (_trim(factors[0], 0)[0], _trim(factors[1], 0)[0])
+    dt = np.float32 if np.dtype(dtype) == np.float32 else np.float64
+    return _auto(tuple(shape), ly, lx, wfac, dt)
 
 
 # ----------------------------------------------------------------- methods
@@ -162,8 +191,17 @@ def _run_direct(img, wts, oy, ox, code, out):
         _k.correlate2d_kernel(img[ch], wts, oy, ox, code, out[ch])
 
 
+def _use_running_sum(taps) -> bool:
+    """A box factor long enough that running sums beat the taps (cost model)."""
+    L = taps.shape[0]
+    if L < 2 or not np.all(taps == taps[0]):
+        return False
+    dt = np.float64
+    return _COST["box"][dt] < L * _COST["tap"][dt] + _COST["row"][dt]
+
+
 def _pass(src, taps, off, code, out, axis):
-    if taps.shape[0] > 1 and np.all(taps == taps[0]):
+    if _use_running_sum(taps):
         # a box factor: running sums, then rescale from the mean to the taps' sum
         kern = _k.box_cols_kernel if axis == 0 else _k.box_rows_kernel
         kern(src, taps.shape[0], off, code, out)
@@ -237,10 +275,7 @@ def _filter(image, kernel, mode, method, flip, name="image"):
     chans = img[None] if img.ndim == 2 else np.ascontiguousarray(np.moveaxis(img, 2, 0))
     # 3. pick the method
     if method == "auto":
-        ks = (wy.shape[0], wx.shape[0]) if wfac is not None else (ly, lx)
-        box = (wfac is not None and wy.size > 1 and bool(np.all(wy == wy[0])),
-               wfac is not None and wx.size > 1 and bool(np.all(wx == wx[0])))
-        method = choose_method(img.shape, ks, dtype=dtype, separable=wfac is not None, box=box)
+        method = _auto(img.shape, ly, lx, None if wfac is None else (wy, wx), dtype)
     # 4. compute
     if method == "fft":
         conv_k = wts[::-1, ::-1]

@@ -302,10 +302,14 @@ def test_separate_kernel_detects_rank_one():
 
 def test_choose_method_follows_the_cost_model():
     big = (2048, 2048)
-    assert choose_method(big, (3, 3), separable=False) == "direct"
-    assert choose_method(big, (129, 129), separable=False) == "fft"
-    assert choose_method(big, (129, 129), separable=True, box=(True, True)) == "separable"
+    disk = lambda L: (np.hypot(*np.mgrid[:L, :L] - L // 2) <= L / 2).astype(float)
+    assert choose_method(big, disk(5)) == "direct"
+    assert choose_method(big, disk(129)) == "fft"
+    assert choose_method(big, box_kernel(129)) == "separable"  # running sums
+    assert choose_method(big, gaussian_kernel(1.0)) == "separable"
     assert convolution_cost(big, (5, 5), "separable", separable=False) == float("inf")
+    costs = [convolution_cost(big, (L, L), "direct") for L in (3, 9, 33)]
+    assert costs == sorted(costs)
 
 
 # ----------------------------------------------------------------- bad input

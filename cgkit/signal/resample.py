@@ -1,0 +1,144 @@
+"""Resampling images by any factor with a chosen reconstruction / prefilter kernel.
+
+Pixel centers are aligned as in the course's convention: output pixel ``j``
+of an axis resized from ``n`` to ``m`` pixels has its center at input position
+``(j + 1/2) n / m``, i.e. at the continuous input sample index
+``u = (j + 1/2) n / m - 1/2``. Each output value is
+``sum_k w_k in[k]`` with ``w_k = p((u - k) / s)`` normalized to sum 1, where
+``p`` is the kernel's profile and ``s = max(1, n / m)``: when shrinking, the
+profile is stretched to the output pixel size, which is the prefilter that
+removes frequencies above the new Nyquist limit; when enlarging, ``s = 1`` and
+the kernel is a reconstruction filter. 2D is separable (x pass, then y pass).
+
+This is what the rasterizer's resolve (``downsample(samples, s, kernel='box')``
+averages each s x s block exactly) and a mipmap builder use.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._validate import as_image, as_positive_int, as_scalar, check_choice
+from . import _resample_kernels as _rk
+from ._boundary import MODES
+from ._taps import axis_taps
+
+__all__ = ["resample", "downsample", "upsample", "RESAMPLE_KERNELS", "resampled_size"]
+
+RESAMPLE_KERNELS = ("nearest", "box", "linear", "cubic", "lanczos")
+
+
+def resampled_size(n: int, factor: float, *, up: bool = False) -> int:
+    """Pixels after scaling ``n`` by ``1 / factor`` (down) or ``factor`` (up).
+
+    ``floor(n / factor + 1/2)`` (round half up), at least 1 for ``n >= 1``;
+    0 stays 0.
+    """
+    n = as_positive_int("n", n, allow_zero=True)
+    f = as_scalar("factor", factor, lo=0.0, lo_open=True)
+    if n == 0:
+        return 0
+    return max(1, int(np.floor((n * f if up else n / f) + 0.5)))
+
+
+def _axis_table(n_in, n_out, kernel, mode, a, B, C):
+    u = (np.arange(n_out) + 0.5) * (n_in / n_out) - 0.5
+    scale = 1.0 if kernel == "nearest" else max(1.0, n_in / n_out)
+    return axis_taps(u, n_in, kernel, mode, scale=scale, normalize=True, a=a, B=B, C=C)
+
+
+def resample(image, shape, *, kernel: str = "lanczos", mode: str = "clamp", a: int = 3,
+             B: float = 1 / 3, C: float = 1 / 3) -> np.ndarray:
+    """Resample an image to ``shape = (H', W')``.
+
+    Parameters
+    ----------
+    image : array_like, shape (H, W) or (H, W, C)
+        Finite values; float32 stays float32, anything else becomes float64.
+    shape : (int, int)
+        Output height and width, ``>= 1`` each (0 only for an empty input).
+    kernel : {'lanczos', 'box', 'linear', 'cubic', 'nearest'}
+        'box' averages over each output pixel's footprint (area averaging),
+        'linear' is the tent, 'cubic' Mitchell-Netravali ``(B, C)``, 'lanczos'
+        ``L_a``; 'nearest' is point sampling (never stretched: it aliases when
+        shrinking, by design).
+    mode : {'clamp', 'zero', 'wrap', 'mirror'}
+        Extension past the border for taps that fall outside.
+    a : int
+        Lanczos lobes.
+    B, C : float
+        Mitchell-Netravali parameters.
+
+    Returns
+    -------
+    ndarray, shape (H', W') or (H', W', C)
+
+    Notes
+    -----
+    Weights are renormalized per output pixel, so constants are preserved
+    exactly in every mode but 'zero' (partition of unity). The box kernel is
+    half-open (``[-1/2, 1/2)`` of the stretched footprint), so an integer
+    factor ``s`` averages exactly the ``s x s`` blocks.
+    """
+    dtype = np.float32 if np.asarray(image).dtype == np.float32 else np.float64
+    img = as_image("image", image, dtype=dtype, allow_empty=True)
+    if np.ndim(shape) != 1 or len(shape) != 2:
+        raise ValueError(f"`shape` must be a pair (H, W); got {shape!r}")
+    ho, wo = (as_positive_int("shape", s, allow_zero=True) for s in shape)
+    check_choice("kernel", kernel, RESAMPLE_KERNELS)
+    check_choice("mode", mode, MODES)
+    a = as_positive_int("a", a)
+    B, C = as_scalar("B", B), as_scalar("C", C)
+    h, w = img.shape[:2]
+    out_shape = (ho, wo) + img.shape[2:]
+    if img.size == 0 or ho == 0 or wo == 0:
+        if (ho == 0 or wo == 0) != (img.size == 0 or h == 0 or w == 0):
+            raise ValueError(f"`shape` must be >= 1 for a non-empty image; got {(ho, wo)}")
+        return np.zeros(out_shape, dtype=dtype)
+    ix, wx = _axis_table(w, wo, kernel, mode, a, B, C)
+    iy, wy = _axis_table(h, ho, kernel, mode, a, B, C)
+    wx, wy = wx.astype(dtype), wy.astype(dtype)
+    chans = img[None] if img.ndim == 2 else np.ascontiguousarray(np.moveaxis(img, 2, 0))
+    res = np.empty((chans.shape[0], ho, wo), dtype=dtype)
+    tmp = np.empty((h, wo), dtype=dtype)
+    for c in range(chans.shape[0]):
+        _rk.resample_rows_kernel(chans[c], ix, wx, tmp)
+        _rk.resample_cols_kernel(tmp, iy, wy, res[c])
+    return res[0] if img.ndim == 2 else np.ascontiguousarray(np.moveaxis(res, 0, 2))
+
+
+def downsample(image, factor: float, *, kernel: str = "box", mode: str = "clamp",
+               **params) -> np.ndarray:
+    """Shrink by ``factor`` (any real ``> 0``): output size ``resampled_size(n, factor)``.
+
+    Parameters
+    ----------
+    image : array_like, shape (H, W) or (H, W, C)
+    factor : float
+        ``> 0``; ``factor = s`` (integer) with 'box' averages ``s x s`` blocks.
+    kernel, mode, params
+        As in :func:`resample` (``a``, ``B``, ``C``).
+
+    Returns
+    -------
+    ndarray, shape (H', W'[, C])
+    """
+    img = as_image("image", image, dtype=np.float32 if np.asarray(image).dtype == np.float32
+                   else np.float64, allow_empty=True)
+    f = as_scalar("factor", factor, lo=0.0, lo_open=True)
+    shape = (resampled_size(img.shape[0], f), resampled_size(img.shape[1], f))
+    return resample(img, shape, kernel=kernel, mode=mode, **params)
+
+
+def upsample(image, factor: float, *, kernel: str = "linear", mode: str = "clamp",
+             **params) -> np.ndarray:
+    """Enlarge by ``factor`` (any real ``> 0``): output size ``resampled_size(n, factor, up=True)``.
+
+    Parameters and Returns as in :func:`downsample`; the default kernel is the
+    tent (bilinear interpolation between pixel centers).
+    """
+    img = as_image("image", image, dtype=np.float32 if np.asarray(image).dtype == np.float32
+                   else np.float64, allow_empty=True)
+    f = as_scalar("factor", factor, lo=0.0, lo_open=True)
+    shape = (resampled_size(img.shape[0], f, up=True), resampled_size(img.shape[1], f, up=True))
+    return resample(img, shape, kernel=kernel, mode=mode, **params)
