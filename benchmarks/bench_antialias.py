@@ -87,11 +87,16 @@ def _plot(rows, path: Path) -> None:
         for ax, key, label in ((row_axes[0], "rmse", "RMSE vs exact box average"),
                                (row_axes[1], "alias_energy", "aliased energy (mean square)")):
             for r in sub:
-                t, v = r["time"].median, max(r[key], 1e-12)
+                t, v = r["time"].median, r[key]
+                if v <= 0.0:  # the exact prefilter has no RMSE: mark its time instead
+                    ax.axvline(t, linestyle=":", color="gray")
+                    ax.annotate(r["method"] + " (rmse 0)", (t, 0.5), xycoords=("data", "axes fraction"),
+                                rotation=90, fontsize=7, color="gray")
+                    continue
                 fam = r["method"].split("_")[0]
                 marker = {"point": "o", "ssaa": "s", "rotated": "D", "jittered": "^", "fxaa": "v",
                           "taa": "P", "prefilter": "*"}[fam]
-                ax.loglog([t], [v], marker, markersize=8, label=r["method"])
+                ax.loglog([t], [v], marker, markersize=8)
                 ax.annotate(r["method"], (t, v), textcoords="offset points", xytext=(4, 4), fontsize=7)
             ax.set_xlabel("time per image (s, median)")
             ax.set_ylabel(label)

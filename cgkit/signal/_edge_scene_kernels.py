@@ -1,5 +1,8 @@
 """Numba kernels of the 2D triangle scene: point evaluation and exact pixel areas.
 
+Serial kernels: they compile in a third of the time of ``prange`` versions, and
+the scene is a benchmark stand-in for a renderer, not the renderer itself.
+
 Triangles are given as (T, 6) rows x0 y0 x1 y1 x2 y2, counter-clockwise, in
 painter's order (the last triangle is on top), with (T, 4) bounding boxes
 xmin ymin xmax ymax and (T, C) colors. Kernels never validate.
@@ -9,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from cgkit._numba import jit, pjit, prange
+from cgkit._numba import jit
 
 
 @jit
@@ -18,7 +21,7 @@ def _edge(ax, ay, bx, by, px, py):
     return (bx - ax) * (py - ay) - (by - ay) * (px - ax)
 
 
-@pjit
+@jit
 def scene_eval_kernel(px, py, tris, boxes, colors, background, out):
     """Color of the topmost triangle containing each point (closed triangles), else background.
 
@@ -27,7 +30,7 @@ def scene_eval_kernel(px, py, tris, boxes, colors, background, out):
     n = px.shape[0]
     t_count = tris.shape[0]
     c_count = colors.shape[1]
-    for i in prange(n):
+    for i in range(n):
         x = px[i]
         y = py[i]
         hit = -1
@@ -162,24 +165,25 @@ def _visible_area_rect(x0, y0, x1, y1, tris, boxes, colors, background, out_row,
     return True
 
 
-@pjit
+@jit
 def scene_box_average_kernel(rects, tris, boxes, colors, background, max_pieces, max_vertices,
                              drop_area, out, ok):
-    """Exact average color over each rectangle x0 y0 x1 y1 of ``rects`` (N, 4); out (N, C)."""
-    n = rects.shape[0]
-    n_chunks = 64 if n >= 64 else n
-    for ch in prange(n_chunks):
-        px_a = np.empty((max_pieces, max_vertices))
-        py_a = np.empty((max_pieces, max_vertices))
-        nv_a = np.empty(max_pieces, dtype=np.int64)
-        px_b = np.empty((max_pieces, max_vertices))
-        py_b = np.empty((max_pieces, max_vertices))
-        nv_b = np.empty(max_pieces, dtype=np.int64)
-        tx = np.empty(max_vertices + 1)
-        ty = np.empty(max_vertices + 1)
-        ux = np.empty(max_vertices + 1)
-        uy = np.empty(max_vertices + 1)
-        for i in range(ch, n, n_chunks):
-            ok[i] = _visible_area_rect(rects[i, 0], rects[i, 1], rects[i, 2], rects[i, 3], tris, boxes,
-                                       colors, background, out[i], px_a, py_a, nv_a, px_b, py_b, nv_b,
-                                       tx, ty, ux, uy, drop_area)
+    """Exact average color over each rectangle x0 y0 x1 y1 of ``rects`` (N, 4); out (N, C).
+
+    ``ok[i]`` is False where the piece buffers (``max_pieces`` convex pieces of at
+    most ``max_vertices`` vertices) were too small; the caller redoes those.
+    """
+    px_a = np.empty((max_pieces, max_vertices))
+    py_a = np.empty((max_pieces, max_vertices))
+    nv_a = np.empty(max_pieces, dtype=np.int64)
+    px_b = np.empty((max_pieces, max_vertices))
+    py_b = np.empty((max_pieces, max_vertices))
+    nv_b = np.empty(max_pieces, dtype=np.int64)
+    tx = np.empty(max_vertices + 1)
+    ty = np.empty(max_vertices + 1)
+    ux = np.empty(max_vertices + 1)
+    uy = np.empty(max_vertices + 1)
+    for i in range(rects.shape[0]):
+        ok[i] = _visible_area_rect(rects[i, 0], rects[i, 1], rects[i, 2], rects[i, 3], tris, boxes,
+                                   colors, background, out[i], px_a, py_a, nv_a, px_b, py_b, nv_b,
+                                   tx, ty, ux, uy, drop_area)

@@ -2,16 +2,15 @@
 
 Coordinates are continuous array indices (u = column, v = row) with pixel
 centers at integers; bilinear fetches clamp to the border (clamp-to-edge
-addressing). The kernel never validates.
+addressing). The kernel never validates. It is serial: a ``prange`` version
+compiles 2.5x slower and FXAA is a small share of a frame's cost.
 """
 
 from __future__ import annotations
 
 import math
 
-import numpy as np
-
-from cgkit._numba import jit, pjit, prange
+from cgkit._numba import jit
 
 
 @jit
@@ -40,7 +39,7 @@ def _px(img, i, j):
     return img[min(max(i, 0), h - 1), min(max(j, 0), w - 1)]
 
 
-@pjit
+@jit
 def fxaa_kernel(color, luma, steps, subpix, edge_threshold, edge_threshold_min, out):
     """FXAA of ``color`` (H, W, C) with perceptual ``luma`` (H, W); writes ``out`` (H, W, C).
 
@@ -50,8 +49,7 @@ def fxaa_kernel(color, luma, steps, subpix, edge_threshold, edge_threshold_min, 
     w = color.shape[1]
     nc = color.shape[2]
     ps = steps.shape[0]
-    for ii in prange(h):
-        i = np.int64(ii)  # a signed row index: i - 1 must not wrap or turn float
+    for i in range(h):
         for j in range(w):
             for c in range(nc):
                 out[i, j, c] = color[i, j, c]
