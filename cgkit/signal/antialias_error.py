@@ -33,6 +33,11 @@ def rmse(image, reference) -> float:
     -------
     float
         sqrt(mean((image - reference)^2)).
+
+    Examples
+    --------
+    >>> rmse([[0.0, 1.0]], [[0.0, 0.0]]) == 0.5 ** 0.5
+    True
     """
     a = as_image("image", image)
     b = as_image("reference", reference)

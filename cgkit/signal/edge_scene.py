@@ -37,6 +37,12 @@ class TriangleScene(_Sampled):
     dropped. ``box_average`` is exact up to rounding: the visible part of each
     triangle inside the rectangle is computed by convex clipping (pieces below
     1e-14 of the rectangle area are dropped, bounding the error by that).
+
+    Examples
+    --------
+    >>> s = TriangleScene([[[0, 0], [2, 0], [0, 2]]], [1.0])
+    >>> s.box_average([0.0, 1.0], [0.0, 0.0], [1.0, 2.0], [1.0, 1.0]).tolist()
+    [1.0, 0.5]
     """
 
     def __init__(self, triangles, colors, background=0.0):
@@ -72,6 +78,7 @@ class TriangleScene(_Sampled):
 
     @property
     def channels(self) -> int:
+        """Number of color channels C (1 for a gray scene)."""
         return self.colors.shape[1]
 
     def _shape_out(self, flat, shape):

@@ -128,6 +128,16 @@ def fxaa(image, *, preset=12, subpix=0.75, edge_threshold=0.166, edge_threshold_
     the one where the edge ends on the correct side), and at least
     subpix * (3 c^2 - 2 c^3)^2 with c = |mean3x3 - M| / range (the sub-pixel term).
     Image borders are clamp-to-edge. Empty images are returned as empty copies.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> line = np.zeros((5, 6)); line[2] = 1.0
+    >>> out = fxaa(line)
+    >>> round(float(out[2, 3]), 4), round(float(out[1, 3]), 4)  # the line softens into its neighbours
+    (0.5885, 0.0504)
+    >>> bool(np.array_equal(fxaa(np.full((4, 4, 3), 0.5)), np.full((4, 4, 3), 0.5)))
+    True
     """
     a = as_image("image", image, allow_empty=True)
     if a.ndim == 3 and a.shape[2] not in (1, 3, 4):

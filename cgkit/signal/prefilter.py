@@ -92,6 +92,13 @@ def pixel_average(pattern, width, height, *, method="auto", order=8, subdivision
     -----
     This is (f * box)(x + 0.5, y + 0.5) for the one-pixel box: the course's
     "antialiasing by computing average pixel value".
+
+    Examples
+    --------
+    >>> from cgkit.signal.patterns import Grating
+    >>> # One cycle per pixel: every pixel holds a whole period and averages to the mean.
+    >>> bool(abs(pixel_average(Grating(1.0, phase=0.3), 4, 2) - 0.5).max() < 1e-15)
+    True
     """
     check_choice("method", method, ("auto", "exact", "quadrature"))
     if not callable(pattern):

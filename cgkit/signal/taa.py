@@ -159,6 +159,13 @@ def taa(render, n_frames, *, alpha=0.1, clamp="minmax", gamma=1.0, jitter=None) 
     alpha (1 - alpha)^(n-1-k) once it is in effect: an effective history of
     about 1/alpha frames, so the image keeps a jitter noise of relative variance
     alpha / (2 - alpha) instead of converging.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> img = taa(lambda j: np.full((2, 2), 0.5 + j[0]), 4, alpha=0.0, clamp="none")
+    >>> float(img[0, 0]) == 0.5 + float(taa_jitter(4)[:, 0].mean())
+    True
     """
     if not callable(render):
         raise TypeError(f"`render` must be callable; got {type(render).__name__}")

@@ -122,3 +122,14 @@ def test_gauss_legendre_average_rejects_bad_input():
         gauss_legendre_average(lambda x, y: x, 2, 2, subdivisions=1.5)
     with pytest.raises(ValueError, match="max_dx"):
         gauss_legendre_error_bound(2, 1.0, -1.0, 0.0)
+
+
+def test_pixel_average_matches_scipy_dblquad():
+    from scipy import integrate
+    z = ZonePlate.for_image(8, 8, max_frequency=1.4)
+    exact = pixel_average(z, 8, 8)
+    quad = pixel_average(z, 8, 8, method="quadrature", order=12)
+    for j, i in ((0, 0), (3, 5), (7, 7)):
+        val, _ = integrate.dblquad(lambda y, x: float(z(x, y)), i, i + 1, j, j + 1, epsabs=1e-13, epsrel=1e-13)
+        assert exact[j, i] == pytest.approx(val, abs=1e-11)
+        assert quad[j, i] == pytest.approx(val, abs=1e-11)

@@ -120,3 +120,10 @@ def test_supersample_rejects_bad_input():
         sample_offsets("jittered", 2)
     with pytest.raises(ValueError, match="base"):
         halton(3, 1)
+
+
+def test_halton_matches_scipy_qmc():
+    from scipy.stats import qmc
+    ref = qmc.Halton(d=2, scramble=False).random(200)
+    np.testing.assert_allclose(halton_2d(200, start=0), ref, atol=1e-15)
+    np.testing.assert_allclose(halton_2d(199), ref[1:], atol=1e-15)
