@@ -72,6 +72,17 @@ def _xy(x, y):
     return bx, by
 
 
+def _as_pair(name, value):
+    """Two finite numbers as a tuple of floats (centers, origins)."""
+    try:
+        a = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        a = None
+    if a is None or a.shape != (2,) or not np.isfinite(a).all():
+        raise ValueError(f"`{name}` must be two finite numbers; got {value!r}")
+    return (float(a[0]), float(a[1]))
+
+
 def _rect(x0, y0, x1, y1):
     x0, y0 = _xy(x0, y0)
     x1, y1 = _xy(x1, y1)
@@ -216,10 +227,7 @@ class ZonePlate(_Sampled):
 
     def __post_init__(self):
         object.__setattr__(self, "k", as_scalar("k", self.k, lo=0.0))
-        c = np.asarray(self.center, dtype=np.float64)
-        if c.shape != (2,) or not np.isfinite(c).all():
-            raise ValueError(f"`center` must be two finite numbers; got {self.center!r}")
-        object.__setattr__(self, "center", (float(c[0]), float(c[1])))
+        object.__setattr__(self, "center", _as_pair("center", self.center))
         object.__setattr__(self, "mean", as_scalar("mean", self.mean))
         object.__setattr__(self, "amplitude", as_scalar("amplitude", self.amplitude))
 
@@ -313,10 +321,7 @@ class Checkerboard(_Sampled):
 
     def __post_init__(self):
         object.__setattr__(self, "size", as_scalar("size", self.size, lo=0.0, lo_open=True))
-        o = np.asarray(self.origin, dtype=np.float64)
-        if o.shape != (2,) or not np.isfinite(o).all():
-            raise ValueError(f"`origin` must be two finite numbers; got {self.origin!r}")
-        object.__setattr__(self, "origin", (float(o[0]), float(o[1])))
+        object.__setattr__(self, "origin", _as_pair("origin", self.origin))
         object.__setattr__(self, "low", as_scalar("low", self.low))
         object.__setattr__(self, "high", as_scalar("high", self.high))
 
@@ -465,10 +470,7 @@ class RotatingWheel:
     def __post_init__(self):
         object.__setattr__(self, "n_spokes", as_positive_int("n_spokes", self.n_spokes))
         object.__setattr__(self, "angular_velocity", as_scalar("angular_velocity", self.angular_velocity))
-        c = np.asarray(self.center, dtype=np.float64)
-        if c.shape != (2,) or not np.isfinite(c).all():
-            raise ValueError(f"`center` must be two finite numbers; got {self.center!r}")
-        object.__setattr__(self, "center", (float(c[0]), float(c[1])))
+        object.__setattr__(self, "center", _as_pair("center", self.center))
         r = as_scalar("radius", self.radius, lo=0.0, lo_open=True)
         ri = as_scalar("inner_radius", self.inner_radius, lo=0.0, hi=r, hi_open=True)
         object.__setattr__(self, "radius", r)
