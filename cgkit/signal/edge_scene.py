@@ -75,6 +75,8 @@ class TriangleScene(_Sampled):
         self.background = bg
         self._rows = np.ascontiguousarray(tri.reshape(-1, 6))
         self._boxes = np.ascontiguousarray(np.concatenate([tri.min(axis=1), tri.max(axis=1)], axis=1))
+        for a in (self.triangles, self.colors, self.background, self._rows, self._boxes):
+            a.flags.writeable = False  # the scene is immutable once built
 
     @property
     def channels(self) -> int:

@@ -151,14 +151,16 @@ def supersample(scene, width, height, *, pattern="regular", n=4, seed=0, offsets
         j1 = min(h, j0 + rows)
         jj, ii = np.meshgrid(np.arange(j0, j1, dtype=np.float64), np.arange(w, dtype=np.float64),
                              indexing="ij")
-        ox = np.broadcast_to(off[:, 0], (j1 - j0, w, s))
-        oy = np.broadcast_to(off[:, 1], (j1 - j0, w, s))
+        px = ii[..., None] + off[:, 0]
+        py = jj[..., None] + off[:, 1]
         if jitter:
             # Move each regular-grid sample uniformly within its 1/n stratum.
-            u = np.stack([np.random.default_rng((seed, j)).random((w, s, 2)) for j in range(j0, j1)])
-            ox = ox + (u[..., 0] - 0.5) / n
-            oy = oy + (u[..., 1] - 0.5) / n
-        vals = _evaluate(scene, ii[..., None] + ox, jj[..., None] + oy)
+            u = np.empty((j1 - j0, 2, w, s))
+            for r, j in enumerate(range(j0, j1)):
+                np.random.default_rng((seed, j)).random(out=u[r])
+            px += (u[:, 0] - 0.5) / n
+            py += (u[:, 1] - 0.5) / n
+        vals = _evaluate(scene, px, py)
         block = vals.mean(axis=2)
         if out is None:
             out = np.empty((h, w) + block.shape[2:])
