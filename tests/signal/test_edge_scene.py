@@ -102,3 +102,15 @@ def test_triangle_scene_rejects_bad_input():
         TriangleScene([[[0, 0], [1, 0], [0, 1]]], [1.0], background=np.ones((2, 2)))
     with pytest.raises(ValueError, match="width"):
         random_triangle_scene(0, 4)
+
+
+def test_point_evaluation_matches_a_numpy_painter():
+    s = random_triangle_scene(16, 16, n_triangles=15, seed=11)
+    pts = np.random.default_rng(0).uniform(-2, 18, (2000, 2))
+    expected = np.full(len(pts), s.background[0])
+    for tri, col in zip(s.triangles, s.colors[:, 0]):  # later triangles paint over earlier ones
+        a, b, c = tri
+        e = [(q[0] - p[0]) * (pts[:, 1] - p[1]) - (q[1] - p[1]) * (pts[:, 0] - p[0])
+             for p, q in ((a, b), (b, c), (c, a))]
+        expected[(e[0] >= 0) & (e[1] >= 0) & (e[2] >= 0)] = col
+    np.testing.assert_array_equal(s(pts[:, 0], pts[:, 1]), expected)

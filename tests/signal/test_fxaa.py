@@ -170,3 +170,15 @@ def test_fxaa_rejects_bad_input():
         fxaa(np.zeros((3, 3)), subpix=1.5)
     with pytest.raises(ValueError, match="edge_threshold"):
         fxaa(np.zeros((3, 3)), edge_threshold=-0.1)
+
+
+def test_fxaa_on_a_normal_buffer_breaks_unit_length():
+    # Why FXAA is for final color only: across an edge between two faces it blends
+    # their normals, and the result is not a unit vector (nor either face's normal).
+    normals = np.zeros((8, 8, 3))
+    normals[:, :4] = [1.0, 0.0, 0.0]
+    normals[:, 4:] = [0.0, 1.0, 0.0]
+    normals[3, 4] = [1.0, 0.0, 0.0]  # a one-pixel notch makes the edge a staircase
+    out = fxaa(normals)
+    lengths = np.linalg.norm(out, axis=2)
+    assert lengths.min() < 0.99
