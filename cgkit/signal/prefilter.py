@@ -18,6 +18,7 @@ import math
 import numpy as np
 
 from cgkit._validate import as_positive_int, as_scalar, check_choice
+from cgkit.signal.patterns import _as_pair
 
 __all__ = ["pixel_rectangles", "pixel_average", "gauss_legendre_average", "gauss_legendre_error_bound"]
 
@@ -28,10 +29,7 @@ def _grid_args(width, height, pixel_size, origin):
     w = as_positive_int("width", width, allow_zero=True)
     h = as_positive_int("height", height, allow_zero=True)
     s = as_scalar("pixel_size", pixel_size, lo=0.0, lo_open=True)
-    o = np.asarray(origin, dtype=np.float64) if np.ndim(origin) else None
-    if o is None or o.shape != (2,) or not np.isfinite(o).all():
-        raise ValueError(f"`origin` must be two finite numbers; got {origin!r}")
-    return w, h, s, o
+    return w, h, s, np.array(_as_pair("origin", origin))
 
 
 def pixel_rectangles(width, height, *, pixel_size=1.0, origin=(0.0, 0.0)):
