@@ -72,6 +72,8 @@ def methods(scene, size: int) -> dict:
     out["fxaa_39"] = (lambda: fxaa(point_sample(scene, size, size), preset=39), 1)
     for frames in (4, 16, 64):
         out[f"taa_{frames}"] = ((lambda f=frames: taa(render, f)), frames)
+    # The static-scene limit: running mean without clamping (= SSAA over 64 Halton points).
+    out["taa_64_mean"] = (lambda: taa(render, 64, alpha=0.0, clamp="none"), 64)
     return out
 
 
@@ -127,7 +129,7 @@ def main(argv=None) -> int:
         "alias_energy: mean square of the image's spectrum left after fitting a real gain per 8x8 block "
         "of DFT bins to the Hann-windowed scene ideally low-passed at Nyquist (reference from exact "
         f"averages on a {oversample}x finer grid); see cgkit.signal.antialias_error.aliased_energy. "
-        "TAA: Halton(2,3) jitter, alpha 0.1, 3x3 min/max clamp. FXAA 12/39: FXAA 3.11 presets on the "
+        "TAA: Halton(2,3) jitter, alpha 0.1, 3x3 min/max clamp; taa_64_mean: running mean, no clamp. FXAA 12/39: FXAA 3.11 presets on the "
         "point-sampled image. prefilter_exact: the ground truth itself (its alias_energy is the box "
         f"filter's own leakage). spp 0: analytic. 1-min load at start {os.getloadavg()[0]:.2f}."
     )

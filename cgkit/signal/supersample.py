@@ -28,8 +28,8 @@ def sample_offsets(pattern, n) -> np.ndarray:
     pattern : {'regular', 'rotated'}
         'regular': the n x n grid ((i + 0.5) / n, (j + 0.5) / n).
         'rotated': an n x n square grid rotated by atan(1 / n) so that all n^2
-        samples have distinct x and distinct y (for n = 2 the classic 4-sample
-        RGSS pattern).
+        samples have distinct x and distinct y (for n = 2 the 4-sample RGSS
+        pattern, the standard D3D 4x MSAA positions mirrored in the diagonal).
     n : int
         Samples per side (n^2 samples).
 
