@@ -16,7 +16,7 @@ from .._numba import jit, pjit, prange
 
 __all__ = [
     "extend_index_kernel", "correlate_rows_kernel", "correlate_cols_kernel",
-    "box_rows_kernel", "box_cols_kernel", "correlate2d_kernel",
+    "box_rows_kernel", "box_cols_kernel", "correlate2d_kernel", "separable_fused_kernel",
 ]
 
 _STRIP = 256  # column strip of the vertical running sum (fits L1 with its accumulator)
@@ -58,31 +58,42 @@ def _extend_row(src_row, off, length, mode, buf):
 
 
 @jit
-def _axpy_taps(row, buf, taps, w):
-    """``row[x] = sum_j taps[j] buf[x + j]``: the first sweep takes the 1-4 leading
-    taps and writes, every later sweep adds four taps (few stores per tap)."""
+def _axpy_taps(row, buf, taps, w, add):
+    """``row[x] (+)= sum_j taps[j] buf[x + j]`` for x < w, four taps per sweep.
+
+    The first sweep takes the 1-4 leading taps and writes (or adds, if ``add``);
+    later sweeps add four taps each (few stores per tap). Shifted views of
+    ``buf`` are indexed by the loop counter alone, which lets LLVM vectorize
+    (``buf[x + j]`` would need a negative-index check per element).
+    """
     L = taps.shape[0]
     head = L - 4 * ((L - 1) // 4)
-    if head == 1:
-        t0 = taps[0]
+    zero = taps[0] * 0  # a zero of the taps' dtype (a float64 0.0 would promote float32)
+    t0 = taps[0]
+    t1 = taps[1] if head > 1 else zero
+    t2 = taps[2] if head > 2 else zero
+    t3 = taps[3] if head > 3 else zero
+    b0 = buf[0:]
+    b1 = buf[1:] if head > 1 else buf
+    b2 = buf[2:] if head > 2 else buf
+    b3 = buf[3:] if head > 3 else buf
+    if add:
         for x in range(w):
-            row[x] = t0 * buf[x]
-    elif head == 2:
-        t0, t1 = taps[0], taps[1]
+            row[x] += (t0 * b0[x] + t1 * b1[x]) + (t2 * b2[x] + t3 * b3[x])
+    elif head == 1:
         for x in range(w):
-            row[x] = t0 * buf[x] + t1 * buf[x + 1]
-    elif head == 3:
-        t0, t1, t2 = taps[0], taps[1], taps[2]
-        for x in range(w):
-            row[x] = (t0 * buf[x] + t1 * buf[x + 1]) + t2 * buf[x + 2]
+            row[x] = t0 * b0[x]
     else:
-        t0, t1, t2, t3 = taps[0], taps[1], taps[2], taps[3]
         for x in range(w):
-            row[x] = (t0 * buf[x] + t1 * buf[x + 1]) + (t2 * buf[x + 2] + t3 * buf[x + 3])
+            row[x] = (t0 * b0[x] + t1 * b1[x]) + (t2 * b2[x] + t3 * b3[x])
     for j in range(head, L, 4):
+        b0 = buf[j:]
+        b1 = buf[j + 1:]
+        b2 = buf[j + 2:]
+        b3 = buf[j + 3:]
         t0, t1, t2, t3 = taps[j], taps[j + 1], taps[j + 2], taps[j + 3]
         for x in range(w):
-            row[x] += (t0 * buf[x + j] + t1 * buf[x + j + 1]) + (t2 * buf[x + j + 2] + t3 * buf[x + j + 3])
+            row[x] += (t0 * b0[x] + t1 * b1[x]) + (t2 * b2[x] + t3 * b3[x])
 
 
 @pjit
@@ -93,7 +104,7 @@ def correlate_rows_kernel(src, taps, off, mode, out):
     for y in prange(h):
         buf = np.empty(w + L - 1, dtype=src.dtype)
         _extend_row(src[y], off, w + L - 1, mode, buf)
-        _axpy_taps(out[y], buf, taps, w)
+        _axpy_taps(out[y], buf, taps, w, False)
 
 
 @pjit
@@ -192,7 +203,6 @@ def correlate2d_kernel(src, wts, oy, ox, mode, out):
     ly, lx = wts.shape
     for y in prange(h):
         buf = np.empty(w + lx - 1, dtype=src.dtype)
-        acc = np.empty(w, dtype=src.dtype)
         row = out[y]
         row[:] = 0.0
         for i in range(ly):
@@ -200,6 +210,88 @@ def correlate2d_kernel(src, wts, oy, ox, mode, out):
             if r < 0:
                 continue
             _extend_row(src[r], ox, w + lx - 1, mode, buf)
-            _axpy_taps(acc, buf, wts[i], w)
-            for x in range(w):
-                row[x] += acc[x]
+            _axpy_taps(row, buf, wts[i], w, True)
+
+
+@jit
+def _ring_slot(v, L):
+    m = v % L
+    return m + L if m < 0 else m
+
+
+@jit
+def _hrow_into(src, v, wx, ox, mode, buf, dst):
+    """dst = horizontal pass of extended source row v (zeros if outside under 'zero')."""
+    h, w = src.shape
+    r = extend_index_kernel(v, h, mode)
+    if r < 0:
+        dst[:] = 0.0
+        return
+    _extend_row(src[r], ox, w + wx.shape[0] - 1, mode, buf)
+    _axpy_taps(dst, buf, wx, w, False)
+
+
+@pjit
+def separable_fused_kernel(src, wy, oy, wx, ox, mode, nchunk, out):
+    """Both passes of a separable correlation, fused through a ring of filtered rows.
+
+    Each chunk of output rows keeps the last ``Ly`` horizontally filtered rows
+    (virtual row ``v = y + i - oy`` lives in slot ``v mod Ly``), so the
+    intermediate image never goes to memory: ``out[y] = sum_i wy[i] ring[y + i - oy]``.
+    """
+    h, w = src.shape
+    ly = wy.shape[0]
+    lx = wx.shape[0]
+    step = (h + nchunk - 1) // nchunk
+    for c in prange(nchunk):
+        y0 = c * step
+        y1 = min(h, y0 + step)
+        if y0 >= y1:
+            continue
+        ring = np.empty((ly, w), dtype=src.dtype)
+        buf = np.empty(w + lx - 1, dtype=src.dtype)
+        for v in range(y0 - oy, y0 - oy + ly - 1):
+            _hrow_into(src, v, wx, ox, mode, buf, ring[_ring_slot(v, ly)])
+        for y in range(y0, y1):
+            v = y + ly - 1 - oy
+            _hrow_into(src, v, wx, ox, mode, buf, ring[_ring_slot(v, ly)])
+            row = out[y]
+            base = y - oy
+            i = 0
+            head = ly - 4 * ((ly - 1) // 4)
+            if head == 1:
+                r0 = ring[_ring_slot(base, ly)]
+                t0 = wy[0]
+                for x in range(w):
+                    row[x] = t0 * r0[x]
+            elif head == 2:
+                r0, r1 = ring[_ring_slot(base, ly)], ring[_ring_slot(base + 1, ly)]
+                t0, t1 = wy[0], wy[1]
+                for x in range(w):
+                    row[x] = t0 * r0[x] + t1 * r1[x]
+            elif head == 3:
+                r0, r1 = ring[_ring_slot(base, ly)], ring[_ring_slot(base + 1, ly)]
+                r2 = ring[_ring_slot(base + 2, ly)]
+                t0, t1, t2 = wy[0], wy[1], wy[2]
+                for x in range(w):
+                    row[x] = (t0 * r0[x] + t1 * r1[x]) + t2 * r2[x]
+            else:
+                r0, r1 = ring[_ring_slot(base, ly)], ring[_ring_slot(base + 1, ly)]
+                r2, r3 = ring[_ring_slot(base + 2, ly)], ring[_ring_slot(base + 3, ly)]
+                t0, t1, t2, t3 = wy[0], wy[1], wy[2], wy[3]
+                for x in range(w):
+                    row[x] = (t0 * r0[x] + t1 * r1[x]) + (t2 * r2[x] + t3 * r3[x])
+            i = head
+            while i < ly:
+                r0, r1 = ring[_ring_slot(base + i, ly)], ring[_ring_slot(base + i + 1, ly)]
+                r2, r3 = ring[_ring_slot(base + i + 2, ly)], ring[_ring_slot(base + i + 3, ly)]
+                t0, t1, t2, t3 = wy[i], wy[i + 1], wy[i + 2], wy[i + 3]
+                for x in range(w):
+                    row[x] += (t0 * r0[x] + t1 * r1[x]) + (t2 * r2[x] + t3 * r3[x])
+                i += 4
+
+
+def num_threads_kernel_hint() -> int:
+    """Threads the parallel kernels run on (to size the fused kernel's chunks)."""
+    from .._numba import num_threads
+    return num_threads()

@@ -26,14 +26,15 @@ __all__ = ["convolve", "correlate", "gaussian_blur", "box_blur", "separate_kerne
 
 METHODS = ("direct", "separable", "fft", "auto")
 
-# Cost model, seconds per unit, fitted on the benchmark machine (2 cores):
-# direct and separable: per output sample per tap; box: per sample per pass;
-# fft: per point per log2(points) of each of the three transforms + product.
+# Cost model: nanoseconds per output sample (and per N log2 N of the FFT size),
+# fitted to interleaved timings of each method on 2048 x 2048 images on the
+# 2-core benchmark machine (see benchmarks/bench_convolve.py). Only the ranking
+# matters; the machine's load scales all methods alike.
 _COST = {
-    "tap": {np.float32: 0.55e-9, np.float64: 0.95e-9},
-    "row": {np.float32: 2.0e-9, np.float64: 2.5e-9},
-    "box": {np.float32: 2.5e-9, np.float64: 3.0e-9},
-    "fft": {np.float32: 0.55e-9, np.float64: 0.8e-9},
+    np.float32: dict(sep_base=6.0, sep_tap=0.14, dir_base=13.0, dir_tap=0.33, box=20.0,
+                     fft=2.2, fft_2d_kernel=1.12, copy=1.0),
+    np.float64: dict(sep_base=9.5, sep_tap=0.42, dir_base=7.0, dir_tap=0.63, box=31.0,
+                     fft=5.2, fft_2d_kernel=1.12, copy=2.0),
 }
 
 
@@ -98,8 +99,8 @@ def _trim(taps: np.ndarray, center: int):
 
 # ----------------------------------------------------------------- cost model
 def convolution_cost(shape, kernel_shape, method: str, *, dtype=np.float64, separable: bool = True,
-                     box: tuple = (False, False)) -> float:
-    """Predicted seconds of one convolution by ``method`` (the model behind 'auto').
+                     box: bool = False) -> float:
+    """Predicted cost of one convolution by ``method`` (the model behind 'auto').
 
     Parameters
     ----------
@@ -111,49 +112,50 @@ def convolution_cost(shape, kernel_shape, method: str, *, dtype=np.float64, sepa
     dtype : {numpy.float32, numpy.float64}
     separable : bool
         Whether the kernel is rank 1 ('separable' costs infinity otherwise).
-    box : (bool, bool)
-        Whether the y and x factors are box kernels (running sums).
+    box : bool
+        Whether both factors are boxes (running sums, cost independent of L).
 
     Returns
     -------
     float
-        Predicted time in seconds (a model: only its ranking matters).
+        Predicted time in nanoseconds (a model: only its ranking matters).
 
     Notes
     -----
-    With ``n = H W C`` output samples: direct costs ``n (Ly Lx c_tap + Ly c_row)``;
-    separable costs ``n (c_y + c_x)``, each ``c = L c_tap + c_row`` or ``c_box``
-    for a box factor; fft costs ``C * 3 N log2 N c_fft`` on the padded size
-    ``N = next_fast_len(H + Ly - 1) * next_fast_len(W + Lx - 1)``. The constants
-    were fitted to the benchmark machine's timings (``bench_convolve``).
+    With ``n = H W C`` output samples: direct costs ``n (b_d + Ly Lx t_d)``;
+    separable ``n (b_s + (Ly + Lx) t_s)``, or ``n c_box`` with running sums;
+    fft ``C N log2(N) c_fft`` (times 1.12 for a non-separable kernel, whose
+    spectrum needs a 2D transform) plus ``n c_copy``, on the padded size
+    ``N = next_fast_len(H + Ly - 1) next_fast_len(W + Lx - 1)``.
     """
     dt = np.float32 if np.dtype(dtype) == np.float32 else np.float64
+    k = _COST[dt]
     h, w = shape[0], shape[1]
     c = shape[2] if len(shape) > 2 else 1
     ly, lx = kernel_shape
     n = float(h * w * c)
-    tap, row, boxc, fft = (_COST[k][dt] for k in ("tap", "row", "box", "fft"))
     if method == "direct":
-        return n * (ly * lx * tap + ly * row)
+        return n * (k["dir_base"] + ly * lx * k["dir_tap"])
     if method == "separable":
         if not separable:
             return float("inf")
-        cy = boxc if box[0] else ly * tap + row
-        cx = boxc if box[1] else lx * tap + row
-        return n * (cy + cx)
+        if box:
+            return n * k["box"]
+        return n * (k["sep_base"] + (ly + lx) * k["sep_tap"])
     ny = sfft.next_fast_len(h + ly - 1, True)
     nx = sfft.next_fast_len(w + lx - 1, True)
     npts = float(ny * nx)
-    return c * 3.0 * npts * np.log2(max(npts, 2.0)) * fft + n * row
+    spec = 1.0 if separable else k["fft_2d_kernel"]
+    return c * npts * np.log2(max(npts, 2.0)) * k["fft"] * spec + n * k["copy"]
 
 
 def _auto(shape, ly, lx, wfac, dtype) -> str:
     """Cheapest method by the cost model; ``wfac`` are the (trimmed) 1D factors or None."""
     if wfac is None:
-        sep, ks, box = False, (ly, lx), (False, False)
+        sep, ks, box = False, (ly, lx), False
     else:
         sep, ks = True, (wfac[0].shape[0], wfac[1].shape[0])
-        box = (_use_running_sum(wfac[0]), _use_running_sum(wfac[1]))
+        box = _use_running_sums(wfac[0], wfac[1], dtype)
     costs = {m: convolution_cost(shape, ks, m, dtype=dtype, separable=sep, box=box)
              for m in ("separable", "direct", "fft")}
     return min(costs, key=costs.get)
@@ -191,17 +193,20 @@ def _run_direct(img, wts, oy, ox, code, out):
         _k.correlate2d_kernel(img[ch], wts, oy, ox, code, out[ch])
 
 
-def _use_running_sum(taps) -> bool:
-    """A box factor long enough that running sums beat the taps (cost model)."""
-    L = taps.shape[0]
-    if L < 2 or not np.all(taps == taps[0]):
+def _is_box(taps) -> bool:
+    return taps.shape[0] > 1 and bool(np.all(taps == taps[0]))
+
+
+def _use_running_sums(wy, wx, dtype) -> bool:
+    """Both factors are boxes and running sums beat the fused taps (cost model)."""
+    if not (_is_box(wy) and _is_box(wx)):
         return False
-    dt = np.float64
-    return _COST["box"][dt] < L * _COST["tap"][dt] + _COST["row"][dt]
+    k = _COST[np.float32 if dtype == np.float32 else np.float64]
+    return k["box"] < k["sep_base"] + (wy.shape[0] + wx.shape[0]) * k["sep_tap"]
 
 
 def _pass(src, taps, off, code, out, axis):
-    if _use_running_sum(taps):
+    if _is_box(taps):
         # a box factor: running sums, then rescale from the mean to the taps' sum
         kern = _k.box_cols_kernel if axis == 0 else _k.box_rows_kernel
         kern(src, taps.shape[0], off, code, out)
@@ -214,7 +219,19 @@ def _pass(src, taps, off, code, out, axis):
 
 
 def _run_separable(img, wy, oy, wx, ox, code, out):
-    tmp = np.empty(img.shape[1:], dtype=img.dtype)
+    h, w = img.shape[1:]
+    if not _use_running_sums(wy, wx, img.dtype):
+        # fused: the ring of Ly filtered rows per chunk stays in cache
+        # each chunk recomputes Ly - 1 filtered rows: keep chunks >= 8 Ly rows,
+        # but give every thread at least one chunk
+        threads = _k.num_threads_kernel_hint()
+        nchunk = max(1, min(h, max(threads, min(8 * threads, h // (8 * wy.shape[0])))))
+        wyc = np.ascontiguousarray(wy, dtype=img.dtype)
+        wxc = np.ascontiguousarray(wx, dtype=img.dtype)
+        for ch in range(img.shape[0]):
+            _k.separable_fused_kernel(img[ch], wyc, oy, wxc, ox, code, nchunk, out[ch])
+        return
+    tmp = np.empty((h, w), dtype=img.dtype)
     for ch in range(img.shape[0]):
         _pass(img[ch], wx, ox, code, tmp, axis=1)
         _pass(tmp, wy, oy, code, out[ch], axis=0)
