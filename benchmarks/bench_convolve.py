@@ -119,13 +119,16 @@ def main(argv=None):
     table = Table(
         "convolve_quick" if quick else "convolve",
         f"convolve: {n}x{n} images, zero boundary, cgkit 'auto' vs the fastest peer",
-        ["dtype", "kernel", "L", "auto", "auto picks", "cgkit best", "auto/cgkit best",
+        ["dtype", "kernel", "L", "auto", "auto picks", "cgkit best", "pick/cgkit best",
          "fastest peer", "auto/peer", "max |diff| to auto", "all timings (ms)"],
         notes=("Medians of interleaved repeats (± half the spread). Timings marked ~ are "
                f"extrapolated (first call predicted over {SKIP:.0f} s from the previous size, "
                "scaled by the tap count), not measured; a candidate slower than "
                f"{SLOW:.0f} s was timed once. The peers run on one core; cgkit uses both "
-               "(numba prange, scipy.fft workers=-1). 'max |diff|' is over all candidates."),
+               "(numba prange, scipy.fft workers=-1). 'pick/cgkit best' compares the explicit run of the "
+               "method 'auto' picks with cgkit's fastest method (1 when the pick is the fastest); "
+               "'auto/peer' uses the timing of the 'auto' call itself. 'max |diff|' is over all "
+               "candidates."),
     )
     for dtype in (np.float32, np.float64):
         img = np.ascontiguousarray(base, dtype=dtype)
@@ -145,7 +148,7 @@ def main(argv=None):
                     "dtype": np.dtype(dtype).name, "kernel": kind, "L": L, "auto": auto,
                     "auto picks": pick,
                     "cgkit best": f"{best_cg[6:]} {fmt_seconds(cg[best_cg].median)}",
-                    "auto/cgkit best": auto.ratio_to(cg[best_cg]),
+                    "pick/cgkit best": cg[f"cgkit:{pick}"].ratio_to(cg[best_cg]),
                     "fastest peer": f"{best_peer} {'~' if best_peer in extra else ''}"
                                     f"{fmt_seconds(peers[best_peer].median)}",
                     "auto/peer": auto.ratio_to(peers[best_peer]),

@@ -16,7 +16,8 @@ from .._numba import jit, pjit, prange
 
 __all__ = [
     "extend_index_kernel", "correlate_rows_kernel", "correlate_cols_kernel",
-    "box_rows_kernel", "box_cols_kernel", "correlate2d_kernel", "separable_fused_kernel",
+    "box_rows_kernel", "box_cols_kernel", "correlate2d_kernel",
+    "separable_fused_kernel",
 ]
 
 _STRIP = 256  # column strip of the vertical running sum (fits L1 with its accumulator)
@@ -78,11 +79,27 @@ def _axpy_taps(row, buf, taps, w, add):
     b2 = buf[2:] if head > 2 else buf
     b3 = buf[3:] if head > 3 else buf
     if add:
-        for x in range(w):
-            row[x] += (t0 * b0[x] + t1 * b1[x]) + (t2 * b2[x] + t3 * b3[x])
+        if head == 1:
+            for x in range(w):
+                row[x] += t0 * b0[x]
+        elif head == 2:
+            for x in range(w):
+                row[x] += t0 * b0[x] + t1 * b1[x]
+        elif head == 3:
+            for x in range(w):
+                row[x] += (t0 * b0[x] + t1 * b1[x]) + t2 * b2[x]
+        else:
+            for x in range(w):
+                row[x] += (t0 * b0[x] + t1 * b1[x]) + (t2 * b2[x] + t3 * b3[x])
     elif head == 1:
         for x in range(w):
             row[x] = t0 * b0[x]
+    elif head == 2:
+        for x in range(w):
+            row[x] = t0 * b0[x] + t1 * b1[x]
+    elif head == 3:
+        for x in range(w):
+            row[x] = (t0 * b0[x] + t1 * b1[x]) + t2 * b2[x]
     else:
         for x in range(w):
             row[x] = (t0 * b0[x] + t1 * b1[x]) + (t2 * b2[x] + t3 * b3[x])
@@ -146,10 +163,10 @@ def correlate_cols_kernel(src, taps, off, mode, out):
 
 
 @pjit
-def box_rows_kernel(src, size, off, mode, out):
-    """Horizontal box ``out[y, x] = mean_{j < size} ext[y, x + j - off]`` by running sums."""
+def box_rows_kernel(src, size, off, mode, scale, out):
+    """Horizontal box ``out[y, x] = scale * mean_{j < size} ext[y, x + j - off]`` by running sums."""
     h, w = src.shape
-    inv = 1.0 / size
+    inv = scale / size
     for y in prange(h):
         buf = np.empty(w + size - 1, dtype=np.float64)
         _extend_row(src[y], off, w + size - 1, mode, buf)
@@ -164,13 +181,13 @@ def box_rows_kernel(src, size, off, mode, out):
 
 
 @pjit
-def box_cols_kernel(src, size, off, mode, out):
-    """Vertical box ``out[y, x] = mean_{i < size} ext[y + i - off, x]`` by running sums.
+def box_cols_kernel(src, size, off, mode, scale, out):
+    """Vertical box ``out[y, x] = scale * mean_{i < size} ext[y + i - off, x]`` by running sums.
 
     Parallel over column strips; each strip keeps a float64 accumulator row.
     """
     h, w = src.shape
-    inv = 1.0 / size
+    inv = scale / size
     nstrip = (w + _STRIP - 1) // _STRIP
     for s_i in prange(nstrip):
         x0 = s_i * _STRIP
@@ -197,20 +214,42 @@ def box_cols_kernel(src, size, off, mode, out):
 
 
 @pjit
-def correlate2d_kernel(src, wts, oy, ox, mode, out):
-    """Direct 2D ``out[y, x] = sum_{i, j} wts[i, j] ext[y + i - oy, x + j - ox]``."""
+def correlate2d_kernel(src, wts, lo, hi, oy, ox, mode, nchunk, out):
+    """Direct 2D ``out[y, x] = sum_{i, j} wts[i, j] ext[y + i - oy, x + j - ox]``.
+
+    Row ``i`` of ``wts`` is applied only over its nonzero span
+    ``lo[i] <= j < hi[i]`` (empty rows are skipped). Each chunk of output rows
+    keeps the last ``Ly`` horizontally extended source rows in a ring (virtual
+    row ``v`` in slot ``v mod Ly``), so every source row is extended once per
+    chunk and stays in cache.
+    """
     h, w = src.shape
     ly, lx = wts.shape
-    for y in prange(h):
-        buf = np.empty(w + lx - 1, dtype=src.dtype)
-        row = out[y]
-        row[:] = 0.0
-        for i in range(ly):
-            r = extend_index_kernel(y + i - oy, h, mode)
-            if r < 0:
-                continue
-            _extend_row(src[r], ox, w + lx - 1, mode, buf)
-            _axpy_taps(row, buf, wts[i], w, True)
+    step = (h + nchunk - 1) // nchunk
+    for c in prange(nchunk):
+        y0 = c * step
+        y1 = min(h, y0 + step)
+        if y0 >= y1:
+            continue
+        ring = np.zeros((ly, w + lx - 1), dtype=src.dtype)
+        for v in range(y0 - oy, y0 - oy + ly - 1):
+            r = extend_index_kernel(v, h, mode)
+            if r >= 0:
+                _extend_row(src[r], ox, w + lx - 1, mode, ring[_ring_slot(v, ly)])
+        for y in range(y0, y1):
+            v = y + ly - 1 - oy
+            r = extend_index_kernel(v, h, mode)
+            if r >= 0:
+                _extend_row(src[r], ox, w + lx - 1, mode, ring[_ring_slot(v, ly)])
+            row = out[y]
+            row[:] = 0.0
+            for i in range(ly):
+                if hi[i] <= lo[i]:
+                    continue
+                if extend_index_kernel(y + i - oy, h, mode) < 0:
+                    continue
+                _axpy_taps(row, ring[_ring_slot(y + i - oy, ly)][lo[i]:], wts[i][lo[i]:hi[i]],
+                           w, True)
 
 
 @jit

@@ -33,7 +33,7 @@ METHODS = ("direct", "separable", "fft", "auto")
 _COST = {
     np.float32: dict(sep_base=6.0, sep_tap=0.14, dir_base=13.0, dir_tap=0.33, box=20.0,
                      fft=2.2, fft_2d_kernel=1.12, copy=1.0),
-    np.float64: dict(sep_base=9.5, sep_tap=0.42, dir_base=7.0, dir_tap=0.63, box=31.0,
+    np.float64: dict(sep_base=9.5, sep_tap=0.5, dir_base=7.0, dir_tap=0.63, box=31.0,
                      fft=5.2, fft_2d_kernel=1.12, copy=2.0),
 }
 
@@ -187,10 +187,21 @@ def choose_method(shape, kernel, *, dtype=np.float64) -> str:
 
 
 # ----------------------------------------------------------------- methods
+def _chunks(h: int, ly: int) -> int:
+    """Row chunks of the ring kernels: each recomputes Ly - 1 rows, so keep chunks
+    >= 8 Ly rows, but give every thread at least one chunk."""
+    threads = _k.num_threads_kernel_hint()
+    return max(1, min(h, max(threads, min(8 * threads, h // (8 * ly)))))
+
+
 def _run_direct(img, wts, oy, ox, code, out):
     wts = np.ascontiguousarray(wts, dtype=img.dtype)
+    nz = wts != 0
+    lo = np.where(nz.any(axis=1), nz.argmax(axis=1), 0).astype(np.int64)
+    hi = np.where(nz.any(axis=1), wts.shape[1] - nz[:, ::-1].argmax(axis=1), 0).astype(np.int64)
+    nchunk = _chunks(img.shape[1], wts.shape[0])
     for ch in range(img.shape[0]):
-        _k.correlate2d_kernel(img[ch], wts, oy, ox, code, out[ch])
+        _k.correlate2d_kernel(img[ch], wts, lo, hi, oy, ox, code, nchunk, out[ch])
 
 
 def _is_box(taps) -> bool:
@@ -207,12 +218,9 @@ def _use_running_sums(wy, wx, dtype) -> bool:
 
 def _pass(src, taps, off, code, out, axis):
     if _is_box(taps):
-        # a box factor: running sums, then rescale from the mean to the taps' sum
+        # a box factor: running sums of the mean, scaled to the taps' sum in the same pass
         kern = _k.box_cols_kernel if axis == 0 else _k.box_rows_kernel
-        kern(src, taps.shape[0], off, code, out)
-        scale = taps[0] * taps.shape[0]
-        if scale != 1.0:
-            out *= out.dtype.type(scale)
+        kern(src, taps.shape[0], off, code, float(taps[0] * taps.shape[0]), out)
     else:
         kern = _k.correlate_cols_kernel if axis == 0 else _k.correlate_rows_kernel
         kern(src, np.ascontiguousarray(taps, dtype=src.dtype), off, code, out)
@@ -222,10 +230,7 @@ def _run_separable(img, wy, oy, wx, ox, code, out):
     h, w = img.shape[1:]
     if not _use_running_sums(wy, wx, img.dtype):
         # fused: the ring of Ly filtered rows per chunk stays in cache
-        # each chunk recomputes Ly - 1 filtered rows: keep chunks >= 8 Ly rows,
-        # but give every thread at least one chunk
-        threads = _k.num_threads_kernel_hint()
-        nchunk = max(1, min(h, max(threads, min(8 * threads, h // (8 * wy.shape[0])))))
+        nchunk = _chunks(h, wy.shape[0])
         wyc = np.ascontiguousarray(wy, dtype=img.dtype)
         wxc = np.ascontiguousarray(wx, dtype=img.dtype)
         for ch in range(img.shape[0]):

@@ -21,6 +21,7 @@ def _kernels():
         "box3": box_kernel(3), "gauss": gaussian_kernel(1.2), "even4x6": r.random((4, 6)),
         "box4": box_kernel(4), "tall": r.random((9, 2)), "sep_pair": (r.random(5), r.random(4)),
         "huge": r.random((23, 25)),  # larger than the test images
+        "box27": box_kernel(27),  # long enough for the running-sum path
     }
 
 
@@ -124,7 +125,7 @@ def test_gaussian_blur_matches_skimage_gaussian():
         np.testing.assert_allclose(out, ref, atol=1e-10, rtol=0)
 
 
-@pytest.mark.parametrize("size", [1, 2, 3, 4, 7, 8])
+@pytest.mark.parametrize("size", [1, 2, 3, 4, 7, 8, 30, 31])
 def test_box_blur_matches_scipy_uniform_filter(size):
     img = RNG.random((15, 16))
     for mode in MODES:
@@ -279,14 +280,22 @@ def test_numba_kernels_match_numpy_reference(mode):
     np.testing.assert_allclose(out, _ref_correlate(src, taps[None, :], 0, 2, mode), atol=1e-13)
     K.correlate_cols_kernel(src, taps, 4, code, out)
     np.testing.assert_allclose(out, _ref_correlate(src, taps[:, None], 4, 0, mode), atol=1e-13)
-    K.box_rows_kernel(src, 5, 1, code, out)
+    K.box_rows_kernel(src, 5, 1, code, 1.0, out)
     np.testing.assert_allclose(out, _ref_correlate(src, np.full((1, 5), 0.2), 0, 1, mode), atol=1e-13)
-    K.box_cols_kernel(src, 11, 8, code, out)
-    np.testing.assert_allclose(out, _ref_correlate(src, np.full((11, 1), 1 / 11), 8, 0, mode),
+    K.box_cols_kernel(src, 11, 8, code, 2.0, out)
+    np.testing.assert_allclose(out, _ref_correlate(src, np.full((11, 1), 2 / 11), 8, 0, mode),
                                atol=1e-13)
-    w2 = RNG.random((3, 5))
-    K.correlate2d_kernel(src, w2, 1, 3, code, out)
-    np.testing.assert_allclose(out, _ref_correlate(src, w2, 1, 3, mode), atol=1e-13)
+    w1, w2 = RNG.random(3), RNG.random(6)
+    K.separable_fused_kernel(src, w1, 2, w2, 3, code, 3, out)
+    np.testing.assert_allclose(out, _ref_correlate(src, np.outer(w1, w2), 2, 3, mode), atol=1e-13)
+    w2 = RNG.random((4, 5))
+    w2[0, :2] = 0.0
+    w2[2] = 0.0
+    w2[3, 4] = 0.0
+    lo, hi = np.array([2, 0, 0, 0]), np.array([5, 5, 0, 4])
+    for nchunk in (1, 3, 7):
+        K.correlate2d_kernel(src, w2, lo, hi, 1, 3, code, nchunk, out)
+        np.testing.assert_allclose(out, _ref_correlate(src, w2, 1, 3, mode), atol=1e-13)
     for i in range(-20, 20):
         assert K.extend_index_kernel(i, 7, code) == extend_index(i, 7, mode)
 
