@@ -15,8 +15,7 @@ import numpy as np
 from .._numba import jit, pjit, prange
 
 __all__ = [
-    "extend_index_kernel", "correlate_rows_kernel", "correlate_cols_kernel",
-    "box_rows_kernel", "box_cols_kernel", "correlate2d_kernel",
+    "extend_index_kernel", "box_rows_kernel", "box_cols_kernel", "correlate2d_kernel",
     "separable_fused_kernel",
 ]
 
@@ -111,55 +110,6 @@ def _axpy_taps(row, buf, taps, w, add):
         t0, t1, t2, t3 = taps[j], taps[j + 1], taps[j + 2], taps[j + 3]
         for x in range(w):
             row[x] += (t0 * b0[x] + t1 * b1[x]) + (t2 * b2[x] + t3 * b3[x])
-
-
-@pjit
-def correlate_rows_kernel(src, taps, off, mode, out):
-    """Horizontal pass ``out[y, x] = sum_j taps[j] ext[y, x + j - off]``."""
-    h, w = src.shape
-    L = taps.shape[0]
-    for y in prange(h):
-        buf = np.empty(w + L - 1, dtype=src.dtype)
-        _extend_row(src[y], off, w + L - 1, mode, buf)
-        _axpy_taps(out[y], buf, taps, w, False)
-
-
-@pjit
-def correlate_cols_kernel(src, taps, off, mode, out):
-    """Vertical pass ``out[y, x] = sum_i taps[i] ext[y + i - off, x]``."""
-    h, w = src.shape
-    L = taps.shape[0]
-    for y in prange(h):
-        row = out[y]
-        row[:] = 0.0
-        i = 0
-        while i + 4 <= L:
-            r0 = extend_index_kernel(y + i - off, h, mode)
-            r1 = extend_index_kernel(y + i + 1 - off, h, mode)
-            r2 = extend_index_kernel(y + i + 2 - off, h, mode)
-            r3 = extend_index_kernel(y + i + 3 - off, h, mode)
-            if r0 >= 0 and r1 >= 0 and r2 >= 0 and r3 >= 0:
-                s0, s1, s2, s3 = src[r0], src[r1], src[r2], src[r3]
-                t0, t1, t2, t3 = taps[i], taps[i + 1], taps[i + 2], taps[i + 3]
-                for x in range(w):
-                    row[x] += (t0 * s0[x] + t1 * s1[x]) + (t2 * s2[x] + t3 * s3[x])
-            else:
-                for q in range(4):
-                    r = extend_index_kernel(y + i + q - off, h, mode)
-                    if r >= 0:
-                        t = taps[i + q]
-                        sq = src[r]
-                        for x in range(w):
-                            row[x] += t * sq[x]
-            i += 4
-        while i < L:
-            r = extend_index_kernel(y + i - off, h, mode)
-            if r >= 0:
-                t = taps[i]
-                sq = src[r]
-                for x in range(w):
-                    row[x] += t * sq[x]
-            i += 1
 
 
 @pjit
@@ -329,8 +279,3 @@ def separable_fused_kernel(src, wy, oy, wx, ox, mode, nchunk, out):
                     row[x] += (t0 * r0[x] + t1 * r1[x]) + (t2 * r2[x] + t3 * r3[x])
                 i += 4
 
-
-def num_threads_kernel_hint() -> int:
-    """Threads the parallel kernels run on (to size the fused kernel's chunks)."""
-    from .._numba import num_threads
-    return num_threads()

@@ -6,10 +6,12 @@ ext[y - (i - cy), x - (j - cx)]`` with the kernel center ``(cy, cx) =
 image extended by ``mode`` (see the table in ``_boundary.py``, repeated in
 :func:`convolve`'s Notes). ``correlate`` is the same without the flip.
 
-Methods: 'direct' (the double sum, parallel over rows), 'separable' (two 1D
-passes for a rank-1 kernel, running sums for box factors), 'fft' (the
-convolution theorem on the mode-extended image, multi-threaded scipy.fft),
-and 'auto', which picks by :func:`convolution_cost`.
+Methods: 'direct' (the double sum over each kernel row's nonzero span,
+parallel over row chunks), 'separable' (two 1D passes for a rank-1 kernel,
+fused through a ring of filtered rows that stays in cache; running sums when
+both factors are long boxes), 'fft' (the convolution theorem on the
+mode-extended image, multi-threaded scipy.fft), and 'auto', which picks by
+:func:`convolution_cost`.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.fft as sfft
 
+from .._numba import num_threads
 from .._validate import as_image, check_choice, check_finite
 from . import _convolve_kernels as _k
 from ._boundary import MODE_CODE, MODES, NUMPY_PAD_MODE
@@ -190,7 +193,7 @@ def choose_method(shape, kernel, *, dtype=np.float64) -> str:
 def _chunks(h: int, ly: int) -> int:
     """Row chunks of the ring kernels: each recomputes Ly - 1 rows, so keep chunks
     >= 8 Ly rows, but give every thread at least one chunk."""
-    threads = _k.num_threads_kernel_hint()
+    threads = num_threads()
     return max(1, min(h, max(threads, min(8 * threads, h // (8 * ly)))))
 
 
@@ -216,16 +219,6 @@ def _use_running_sums(wy, wx, dtype) -> bool:
     return k["box"] < k["sep_base"] + (wy.shape[0] + wx.shape[0]) * k["sep_tap"]
 
 
-def _pass(src, taps, off, code, out, axis):
-    if _is_box(taps):
-        # a box factor: running sums of the mean, scaled to the taps' sum in the same pass
-        kern = _k.box_cols_kernel if axis == 0 else _k.box_rows_kernel
-        kern(src, taps.shape[0], off, code, float(taps[0] * taps.shape[0]), out)
-    else:
-        kern = _k.correlate_cols_kernel if axis == 0 else _k.correlate_rows_kernel
-        kern(src, np.ascontiguousarray(taps, dtype=src.dtype), off, code, out)
-
-
 def _run_separable(img, wy, oy, wx, ox, code, out):
     h, w = img.shape[1:]
     if not _use_running_sums(wy, wx, img.dtype):
@@ -236,10 +229,12 @@ def _run_separable(img, wy, oy, wx, ox, code, out):
         for ch in range(img.shape[0]):
             _k.separable_fused_kernel(img[ch], wyc, oy, wxc, ox, code, nchunk, out[ch])
         return
+    # two boxes: running sums (cost independent of L), scaled to the taps' sums in place
     tmp = np.empty((h, w), dtype=img.dtype)
+    sx, sy = float(wx[0] * wx.shape[0]), float(wy[0] * wy.shape[0])
     for ch in range(img.shape[0]):
-        _pass(img[ch], wx, ox, code, tmp, axis=1)
-        _pass(tmp, wy, oy, code, out[ch], axis=0)
+        _k.box_rows_kernel(img[ch], wx.shape[0], ox, code, sx, tmp)
+        _k.box_cols_kernel(tmp, wy.shape[0], oy, code, sy, out[ch])
 
 
 def _run_fft(img, conv_kernel, factors, oy, ox, mode):

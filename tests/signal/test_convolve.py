@@ -274,12 +274,7 @@ def _ref_correlate(src, w, oy, ox, mode):
 def test_numba_kernels_match_numpy_reference(mode):
     src = RNG.random((7, 9))
     code = MODE_CODE[mode]
-    taps = RNG.random(6)
     out = np.empty_like(src)
-    K.correlate_rows_kernel(src, taps, 2, code, out)
-    np.testing.assert_allclose(out, _ref_correlate(src, taps[None, :], 0, 2, mode), atol=1e-13)
-    K.correlate_cols_kernel(src, taps, 4, code, out)
-    np.testing.assert_allclose(out, _ref_correlate(src, taps[:, None], 4, 0, mode), atol=1e-13)
     K.box_rows_kernel(src, 5, 1, code, 1.0, out)
     np.testing.assert_allclose(out, _ref_correlate(src, np.full((1, 5), 0.2), 0, 1, mode), atol=1e-13)
     K.box_cols_kernel(src, 11, 8, code, 2.0, out)
