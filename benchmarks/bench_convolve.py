@@ -13,7 +13,9 @@ fastest peer and against cgkit's own fastest method. A candidate whose first
 call takes over ``SLOW`` seconds is timed once (that call) instead of
 ``repeats`` times; one predicted (from the same candidate at the previous
 kernel size, scaled by the tap count) to exceed ``SKIP`` seconds is not run
-and its time is marked as extrapolated ("~").
+and its time is marked as extrapolated ("~"); with ``--only`` (rerun some rows
+into ``convolve_recheck``) a direct candidate at L >= 65 with no smaller size
+run is predicted from a lower bound of 0.2 ns per tap and pixel.
 """
 
 from __future__ import annotations
@@ -77,6 +79,9 @@ def run_case(img, kind, L, prev, repeats):
     times, extrapolated, ref, diff = {}, set(), None, {}
     fast = {}
     for name, fn in cands.items():
+        if name in DIRECT and name not in prev and L >= 65:
+            # no smaller size was run (--only): a lower bound of 0.2 ns per tap and pixel
+            prev[name] = (L, img.size * L * L * 0.2e-9)
         if name in prev and name in DIRECT:
             L0, t0 = prev[name]
             guess = t0 * (L / L0) ** 2
@@ -110,15 +115,19 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out", default=None, help="results directory (default benchmarks/results)")
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--only", default=None,
+                    help="rerun some rows, e.g. 'float64:gaussian:129,float64:disk:3', into "
+                         "convolve_recheck.md")
     args = ap.parse_args(argv)
     quick = args.quick or quick_mode([])
     n = 64 if quick else 2048
     sizes = (3, 9) if quick else (3, 9, 33, 129)
+    only = None if args.only is None else {tuple(c.split(":")) for c in args.only.split(",")}
     repeats = 2 if quick else args.repeats
     rng = np.random.default_rng(0)
     base = rng.random((n, n))
     table = Table(
-        "convolve_quick" if quick else "convolve",
+        "convolve_quick" if quick else ("convolve_recheck" if only else "convolve"),
         f"convolve: {n}x{n} images, zero boundary, cgkit 'auto' vs the fastest peer",
         ["dtype", "kernel", "L", "auto", "auto picks", "cgkit best", "pick/cgkit best",
          "fastest peer", "auto/peer", "max |diff| to auto", "all timings (ms)"],
@@ -136,6 +145,8 @@ def main(argv=None):
         for kind in ("box", "gaussian", "disk"):
             prev = {}
             for L in sizes:
+                if only is not None and (np.dtype(dtype).name, kind, str(L)) not in only:
+                    continue
                 times, extra, err, k2 = run_case(img, kind, L, prev, repeats)
                 cg = {k: v for k, v in times.items() if k.startswith("cgkit:") and k != "cgkit:auto"}
                 peers = {k: v for k, v in times.items() if not k.startswith("cgkit:")}

@@ -97,13 +97,15 @@ def resample(image, shape, *, kernel: str = "lanczos", mode: str = "clamp", a: i
         return np.zeros(out_shape, dtype=dtype)
     ix, wx = _axis_table(w, wo, kernel, mode, a, B, C)
     iy, wy = _axis_table(h, ho, kernel, mode, a, B, C)
-    wx, wy = wx.astype(dtype), wy.astype(dtype)
-    chans = img[None] if img.ndim == 2 else np.ascontiguousarray(np.moveaxis(img, 2, 0))
-    res = np.empty((chans.shape[0], ho, wo), dtype=dtype)
-    tmp = np.empty((h, wo), dtype=dtype)
+    # the passes run in float64 (one compiled kernel per pass, accurate sums);
+    # float32 input is converted per channel and the result cast back
+    chans = img[None] if img.ndim == 2 else np.moveaxis(img, 2, 0)
+    res = np.empty((chans.shape[0], ho, wo), dtype=np.float64)
+    tmp = np.empty((h, wo), dtype=np.float64)
     for c in range(chans.shape[0]):
-        _rk.resample_rows_kernel(chans[c], ix, wx, tmp)
+        _rk.resample_rows_kernel(np.ascontiguousarray(chans[c], dtype=np.float64), ix, wx, tmp)
         _rk.resample_cols_kernel(tmp, iy, wy, res[c])
+    res = res.astype(dtype, copy=False)
     return res[0] if img.ndim == 2 else np.ascontiguousarray(np.moveaxis(res, 0, 2))
 
 
