@@ -163,6 +163,14 @@ def box_cols_kernel(src, size, off, mode, scale, out):
                 out[y, x] = acc[x - x0] * inv
 
 
+@jit
+def _chunk_rows(c, nchunk, h):
+    """Rows ``[y0, y1)`` of chunk ``c`` of ``nchunk`` (possibly empty: y0 == y1)."""
+    step = (h + nchunk - 1) // nchunk
+    y0 = min(h, c * step)
+    return y0, min(h, y0 + step)
+
+
 @pjit
 def correlate2d_kernel(src, wts, lo, hi, oy, ox, mode, nchunk, out):
     """Direct 2D ``out[y, x] = sum_{i, j} wts[i, j] ext[y + i - oy, x + j - ox]``.
@@ -175,12 +183,8 @@ def correlate2d_kernel(src, wts, lo, hi, oy, ox, mode, nchunk, out):
     """
     h, w = src.shape
     ly, lx = wts.shape
-    step = (h + nchunk - 1) // nchunk
     for c in prange(nchunk):
-        y0 = c * step
-        y1 = min(h, y0 + step)
-        if y0 >= y1:
-            continue
+        y0, y1 = _chunk_rows(c, nchunk, h)
         ring = np.zeros((ly, w + lx - 1), dtype=src.dtype)
         for v in range(y0 - oy, y0 - oy + ly - 1):
             r = extend_index_kernel(v, h, mode)
@@ -231,12 +235,8 @@ def separable_fused_kernel(src, wy, oy, wx, ox, mode, nchunk, out):
     h, w = src.shape
     ly = wy.shape[0]
     lx = wx.shape[0]
-    step = (h + nchunk - 1) // nchunk
     for c in prange(nchunk):
-        y0 = c * step
-        y1 = min(h, y0 + step)
-        if y0 >= y1:
-            continue
+        y0, y1 = _chunk_rows(c, nchunk, h)
         ring = np.empty((ly, w), dtype=src.dtype)
         buf = np.empty(w + lx - 1, dtype=src.dtype)
         for v in range(y0 - oy, y0 - oy + ly - 1):
