@@ -33,8 +33,8 @@ LLVMPIPE_SUBPIXEL_BITS = 8
 
 
 def _cgkit_subpixel_bits() -> int:
-    from cgkit.raster import _kernels  # the fixed-point grid lives beside the kernels
-    return int(_kernels.SUBPIXEL_BITS)
+    from cgkit.raster import _setup_kernels  # the fixed-point grid of the geometry stage
+    return int(_setup_kernels.SUBPIXEL_BITS)
 
 
 def edge_eps() -> float:
