@@ -218,7 +218,12 @@ class OpenGLRenderer:
         color : ndarray, shape (H, W, 3), float32
             ``'shaded'`` only: the shaded (and resolved) color; 0 where empty.
         triangle_id : ndarray, shape (H, W), int64
-            ``'coverage'`` only (instead of color): owning triangle, -1 where empty.
+            ``'coverage'`` with one sample (instead of color): the owning
+            triangle, -1 where empty.
+        coverage : ndarray, shape (H, W), float32
+            ``'coverage'`` with several samples (instead of color): the
+            fraction of each pixel's samples that a triangle covers (the
+            resolved alpha; ids cannot be resolved).
         depth : ndarray, shape (H, W), float32
             Window depth, 1.0 where empty (equals cgkit's depth buffer).
         """
@@ -250,9 +255,11 @@ class OpenGLRenderer:
         depth = np.empty((h, w), dtype=np.float32)
         self._resolve.read_into(depth, components=1, attachment=-1, dtype="f4")
         if mode == "coverage":
-            ids = np.empty((h, w), dtype=np.float32)
-            self._resolve.read_into(ids, components=1, attachment=0, dtype="f4")
-            return ids.astype(np.int64) - 1, depth
+            rgba = np.empty((h, w, 4), dtype=np.float32)
+            self._resolve.read_into(rgba, components=4, attachment=0, dtype="f4")
+            if self.samples > 1:
+                return rgba[..., 3].copy(), depth
+            return rgba[..., 0].astype(np.int64) - 1, depth
         color = np.empty((h, w, 3), dtype=np.float32)
         self._resolve.read_into(color, components=3, attachment=0, dtype="f4")
         return color, depth

@@ -95,13 +95,14 @@ def _clip_polygon(poly, dist):
     return out
 
 
-def near_edge_mask(vertices, faces, mvp, width, height, eps):
-    """Pixels whose centers lie within ``eps`` of a projected edge of a clipped triangle.
+def near_edge_mask(vertices, faces, mvp, width, height, eps, offsets=((0.5, 0.5),)):
+    """Pixels with a sample within ``eps`` of a projected edge of a clipped triangle.
 
     Triangles are clipped in homogeneous clip space against the near plane
     (``z <= w``, cgkit's ``z_ndc <= 1``) and the far plane (``z >= -w``),
-    then divided and mapped to the screen; the distance from every pixel
-    center to every edge of the clipped polygons is computed exactly.
+    then divided and mapped to the screen; the distance from every sample
+    position (pixel corner + each of ``offsets``; the center by default) to
+    every edge of the clipped polygons is computed exactly.
     """
     clip = np.c_[np.asarray(vertices, float), np.ones(len(vertices))] @ np.asarray(mvp).T
     mask = np.zeros((height, width), dtype=bool)
@@ -115,18 +116,20 @@ def near_edge_mask(vertices, faces, mvp, width, height, eps):
             a, b = pts[i], pts[(i + 1) % len(pts)]
             segments.add((a, b) if a <= b else (b, a))
     for (ax, ay), (bx, by) in segments:
-        x0 = max(int(math.floor(min(ax, bx) - eps - 0.5)), 0)
-        x1 = min(int(math.ceil(max(ax, bx) + eps - 0.5)), width - 1)
-        y0 = max(int(math.floor(min(ay, by) - eps - 0.5)), 0)
-        y1 = min(int(math.ceil(max(ay, by) + eps - 0.5)), height - 1)
+        x0 = max(int(math.floor(min(ax, bx) - eps - 1)), 0)
+        x1 = min(int(math.ceil(max(ax, bx) + eps)), width - 1)
+        y0 = max(int(math.floor(min(ay, by) - eps - 1)), 0)
+        y1 = min(int(math.ceil(max(ay, by) + eps)), height - 1)
         if x0 > x1 or y0 > y1:
             continue
-        py, px = np.mgrid[y0:y1 + 1, x0:x1 + 1] + 0.5
+        gy, gx = np.mgrid[y0:y1 + 1, x0:x1 + 1].astype(np.float64)
         dx, dy = bx - ax, by - ay
         ll = dx * dx + dy * dy
-        t = np.zeros_like(px) if ll == 0 else np.clip(((px - ax) * dx + (py - ay) * dy) / ll, 0, 1)
-        d = np.hypot(px - (ax + t * dx), py - (ay + t * dy))
-        mask[y0:y1 + 1, x0:x1 + 1] |= d <= eps
+        for ox, oy in offsets:
+            px, py = gx + ox, gy + oy
+            t = np.zeros_like(px) if ll == 0 else np.clip(((px - ax) * dx + (py - ay) * dy) / ll, 0, 1)
+            d = np.hypot(px - (ax + t * dx), py - (ay + t * dy))
+            mask[y0:y1 + 1, x0:x1 + 1] |= d <= eps
     return mask
 
 
@@ -283,3 +286,37 @@ def test_shaded_color_matches_opengl(gl, name):
     assert fb.color.shape == gl_color.shape == (case["height"], case["width"], 3)
     err = np.abs(fb.color.astype(np.float64) - gl_color)[both]
     assert err.max() <= COLOR_TOL, f"max color difference {err.max():.3g}"
+
+
+@pytest.mark.parametrize("name", ["icosphere", "torus"])
+def test_msaa_coverage_and_color_match_opengl(gl, name):
+    """4x MSAA: llvmpipe's 4x pattern is cgkit's 'rotated' grid (x = 3, 7, 1, 5 / 8 at
+    y = 1, 3, 5, 7 / 8, y up), so per-pixel coverage fractions agree wherever no sample
+    lies within ``edge_eps()`` of an edge.
+
+    Colors: OpenGL shades a pixel's fragment at the pixel center, cgkit at the centroid
+    of the samples the triangle covers; the two points coincide (the pattern's centroid
+    is the center) where one triangle covers all four samples, and there the resolved
+    colors agree to ``COLOR_TOL``."""
+    from cgkit.raster import render_mesh, sample_pattern
+
+    case = make_case(name)
+    cam = case["camera"]
+    w, h = case["width"], case["height"]
+    fb = render_mesh(case["vertices"], case["faces"], cam, width=w, height=h, samples=4,
+                     mode="shaded", normals=case["normals"])
+    gl_cov, _ = gl_render(gl, case, mode="coverage", samples=4)
+    gl_color, _ = gl_render(gl, case, mode="shaded", samples=4)
+    offsets = sample_pattern(4, "rotated")
+    np.testing.assert_array_equal(fb.sample_offsets, offsets)
+    near = near_edge_mask(case["vertices"], case["faces"], cam.model_view_projection(), w, h, edge_eps(),
+                          offsets=offsets)
+    partial = (gl_cov > 0) & (gl_cov < 1) & ~near
+    assert partial.sum() > 20  # anti-aliased silhouette pixels are part of the comparison
+    differ = (fb.coverage != gl_cov) & ~near
+    assert not differ.any(), f"{differ.sum()} pixels differ in coverage, first at {np.argwhere(differ)[:5]}"
+    ids = fb.sample_triangle_id
+    one_triangle = (ids[..., :1] >= 0).all(axis=-1) & (ids == ids[..., :1]).all(axis=-1) & ~near
+    assert one_triangle.sum() > 100
+    err = np.abs(fb.color.astype(np.float64) - gl_color)[one_triangle]
+    assert err.max() <= COLOR_TOL, f"max resolved color difference {err.max():.3g}"
