@@ -1,0 +1,26 @@
+"""cgkit.raster: a watertight, clipped, perspective-correct rasterizer.
+
+Pipeline (course order): vertex processing, triangle setup with homogeneous
+clipping (:func:`triangle_setup`), tiled rasterization with exact integer
+edge functions and a top-left fill rule (:func:`visibility_pass`), z-buffer,
+deferred fragment processing (:class:`Fragments`), multisampling and resolve.
+
+Entry points: :func:`render` (several :class:`DrawCall` into one
+:class:`Framebuffer`), :func:`rasterize` (one batch of clip-space triangles),
+:func:`render_mesh` (a mesh with a default normal / depth / shaded look).
+"""
+
+from .framebuffer import Framebuffer, top_row_first
+from .fragments import Fragments
+from .samples import PATTERNS, sample_pattern
+from .resolve import FILTERS, resolve
+from .setup import Geometry, triangle_setup
+from .visibility import visibility_pass
+from .render import DrawCall, rasterize, render
+from .mesh_render import MODES, render_mesh, vertex_normals
+
+__all__ = [
+    "Framebuffer", "top_row_first", "Fragments", "PATTERNS", "sample_pattern", "FILTERS", "resolve",
+    "Geometry", "triangle_setup", "visibility_pass", "DrawCall", "rasterize", "render",
+    "MODES", "render_mesh", "vertex_normals",
+]

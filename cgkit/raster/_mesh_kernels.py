@@ -1,0 +1,93 @@
+"""Numba kernels of ``render_mesh``'s default fragment functions and vertex normals."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._numba import jit, pjit, prange
+
+
+@jit
+def area_weighted_normals_kernel(vertices, faces, out):
+    """``out[v] = normalize(sum over faces at v of (v1 - v0) x (v2 - v0))`` (0 if that sum is 0)."""
+    out[:] = 0.0
+    for f in range(faces.shape[0]):
+        a = faces[f, 0]
+        b = faces[f, 1]
+        c = faces[f, 2]
+        ux = vertices[b, 0] - vertices[a, 0]
+        uy = vertices[b, 1] - vertices[a, 1]
+        uz = vertices[b, 2] - vertices[a, 2]
+        vx = vertices[c, 0] - vertices[a, 0]
+        vy = vertices[c, 1] - vertices[a, 1]
+        vz = vertices[c, 2] - vertices[a, 2]
+        nx = uy * vz - uz * vy
+        ny = uz * vx - ux * vz
+        nz = ux * vy - uy * vx
+        for v in (a, b, c):
+            out[v, 0] += nx
+            out[v, 1] += ny
+            out[v, 2] += nz
+    for v in range(out.shape[0]):
+        n = np.sqrt(out[v, 0] ** 2 + out[v, 1] ** 2 + out[v, 2] ** 2)
+        if n > 0.0:
+            out[v, 0] /= n
+            out[v, 1] /= n
+            out[v, 2] /= n
+
+
+@pjit
+def normal_color_kernel(normals, faces, face, bary, out):
+    """``out = normalize(sum b_i n_i) * 0.5 + 0.5`` (0.5 where the normal is zero)."""
+    for i in prange(face.shape[0]):
+        f = face[i]
+        nx = 0.0
+        ny = 0.0
+        nz = 0.0
+        for j in range(3):
+            v = faces[f, j]
+            b = bary[i, j]
+            nx += b * normals[v, 0]
+            ny += b * normals[v, 1]
+            nz += b * normals[v, 2]
+        n = np.sqrt(nx * nx + ny * ny + nz * nz)
+        s = 0.5 / n if n > 0.0 else 0.0
+        out[i, 0] = nx * s + 0.5
+        out[i, 1] = ny * s + 0.5
+        out[i, 2] = nz * s + 0.5
+
+
+@pjit
+def headlight_kernel(normals, positions, faces, face, bary, eye, out):
+    """Blinn-Phong-like grey with a head light, per fragment.
+
+    ``N = normalize(sum b_i n_i)``, ``P = sum b_i p_i``,
+    ``L = H = normalize(eye - P)``,
+    ``c = 0.1 + 0.7 max(0, N.L) + 0.2 max(0, N.H)^32``.
+    """
+    for i in prange(face.shape[0]):
+        f = face[i]
+        nx = ny = nz = 0.0
+        px = py = pz = 0.0
+        for j in range(3):
+            v = faces[f, j]
+            b = bary[i, j]
+            nx += b * normals[v, 0]
+            ny += b * normals[v, 1]
+            nz += b * normals[v, 2]
+            px += b * positions[v, 0]
+            py += b * positions[v, 1]
+            pz += b * positions[v, 2]
+        lx = eye[0] - px
+        ly = eye[1] - py
+        lz = eye[2] - pz
+        nn = np.sqrt(nx * nx + ny * ny + nz * nz)
+        ln = np.sqrt(lx * lx + ly * ly + lz * lz)
+        c = 0.1
+        if nn > 0.0 and ln > 0.0:
+            d = (nx * lx + ny * ly + nz * lz) / (nn * ln)
+            if d > 0.0:
+                c += 0.7 * d + 0.2 * d ** 32
+        out[i, 0] = c
+        out[i, 1] = c
+        out[i, 2] = c

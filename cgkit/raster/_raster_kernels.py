@@ -1,0 +1,197 @@
+"""Numba kernels of the rasterization stage: binning into screen tiles and the
+per-tile visibility pass (exact integer edge functions, top-left rule, z-buffer).
+
+Private: no validation here. Records come from :mod:`._setup_kernels`.
+
+Binning is two passes over the triangles, split into ``nchunks`` contiguous
+chunks: a count pass fills ``counts[chunk, tile]``, an exclusive prefix sum in
+(tile, chunk) order gives every chunk its write position inside every tile's
+bin, and a fill pass writes the triangle indices. Bins are sized exactly (never
+overflow) and every bin lists its triangles in draw order.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._numba import jit, pjit, prange
+from ._setup_kernels import SUBPIXEL, SUBPIXEL_BITS
+
+
+@jit
+def _pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax):
+    """Pixels that may hold a covered sample of record ``t`` (clamped to the screen)."""
+    x0 = np.int64(rec_xy[t, 0])
+    y0 = np.int64(rec_xy[t, 1])
+    x1 = np.int64(rec_xy[t, 2])
+    y1 = np.int64(rec_xy[t, 3])
+    x2 = np.int64(rec_xy[t, 4])
+    y2 = np.int64(rec_xy[t, 5])
+    lo_x = min(x0, min(x1, x2))
+    hi_x = max(x0, max(x1, x2))
+    lo_y = min(y0, min(y1, y2))
+    hi_y = max(y0, max(y1, y2))
+    # sample X = px * 256 + ox with ox in [oxmin, oxmax]
+    px0 = -((oxmax - lo_x) // SUBPIXEL)  # ceil((lo_x - oxmax) / 256)
+    px1 = (hi_x - oxmin) // SUBPIXEL
+    py0 = -((oymax - lo_y) // SUBPIXEL)
+    py1 = (hi_y - oymin) // SUBPIXEL
+    px0 = max(px0, 0)
+    py0 = max(py0, 0)
+    px1 = min(px1, width - 1)
+    py1 = min(py1, height - 1)
+    return px0, px1, py0, py1
+
+
+@pjit
+def bin_count_kernel(rec_xy, order, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts):
+    """``counts[c, tile]``: how many triangles of chunk ``c`` touch each tile."""
+    nchunks = counts.shape[0]
+    n = order.shape[0]
+    for c in prange(nchunks):
+        lo = c * n // nchunks
+        hi = (c + 1) * n // nchunks
+        for i in range(lo, hi):
+            t = order[i]
+            px0, px1, py0, py1 = _pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
+            if px0 > px1 or py0 > py1:
+                continue
+            for ty in range(py0 // ts, py1 // ts + 1):
+                for tx in range(px0 // ts, px1 // ts + 1):
+                    counts[c, ty * ntx + tx] += 1
+
+
+@pjit
+def bin_fill_kernel(rec_xy, order, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins):
+    """Write triangle indices into ``bins`` at the positions ``pos[c, tile]`` (advanced in place)."""
+    nchunks = pos.shape[0]
+    n = order.shape[0]
+    for c in prange(nchunks):
+        lo = c * n // nchunks
+        hi = (c + 1) * n // nchunks
+        for i in range(lo, hi):
+            t = order[i]
+            px0, px1, py0, py1 = _pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
+            if px0 > px1 or py0 > py1:
+                continue
+            for ty in range(py0 // ts, py1 // ts + 1):
+                for tx in range(px0 // ts, px1 // ts + 1):
+                    k = ty * ntx + tx
+                    bins[pos[c, k]] = t
+                    pos[c, k] += 1
+
+
+@jit
+def _owned(a, b):
+    """Top-left rule (y up): the edge owns its samples if its inward normal (a, b)
+    points to +x, or it is horizontal with the interior below (b < 0).
+
+    This is the symbolic perturbation of the sample by (+eps, -eps^2): every
+    sample on a shared edge or vertex lands in exactly one triangle."""
+    return a > 0 or (a == 0 and b < 0)
+
+
+@pjit
+def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height, ts, ntx,
+                  sox, soy, sfx, sfy, depth_test, id_base, depth_buf, id_buf):
+    """Visibility pass: per tile, rasterize its bin into a tile-local z-buffer.
+
+    ``depth_buf`` (H, W, S) float32 and ``id_buf`` (H, W, S) int32 hold the
+    current framebuffer state (earlier draw calls) and receive the result.
+    A sample is covered when all three edge functions, biased by -1 on edges
+    the top-left rule does not own, are >= 0 (integers, exact). With
+    ``depth_test`` a covered sample is written when its depth is strictly
+    less than the stored one (so equal depths keep the earlier triangle);
+    without it (painter's algorithm) it is always written.
+    """
+    ns = sox.shape[0]
+    ntiles = tile_order.shape[0]
+    for j in prange(ntiles):
+        tile = tile_order[j]
+        b0 = tile_start[tile]
+        b1 = tile_start[tile + 1]
+        if b0 == b1:
+            continue
+        tx0 = (tile % ntx) * ts
+        ty0 = (tile // ntx) * ts
+        tx1 = min(tx0 + ts, width) - 1
+        ty1 = min(ty0 + ts, height) - 1
+        tw = tx1 - tx0 + 1
+        th = ty1 - ty0 + 1
+        zb = np.empty(tw * th * ns, np.float32)
+        ib = np.empty(tw * th * ns, np.int32)
+        for yy in range(th):
+            for xx in range(tw):
+                for s in range(ns):
+                    q = (yy * tw + xx) * ns + s
+                    zb[q] = depth_buf[ty0 + yy, tx0 + xx, s]
+                    ib[q] = id_buf[ty0 + yy, tx0 + xx, s]
+        e0s = np.empty(ns, np.int64)
+        e1s = np.empty(ns, np.int64)
+        e2s = np.empty(ns, np.int64)
+        for k in range(b0, b1):
+            t = bins[k]
+            x0 = np.int64(rec_xy[t, 0])
+            y0 = np.int64(rec_xy[t, 1])
+            x1 = np.int64(rec_xy[t, 2])
+            y1 = np.int64(rec_xy[t, 3])
+            x2 = np.int64(rec_xy[t, 4])
+            y2 = np.int64(rec_xy[t, 5])
+            lo_x = min(x0, min(x1, x2))
+            hi_x = max(x0, max(x1, x2))
+            lo_y = min(y0, min(y1, y2))
+            hi_y = max(y0, max(y1, y2))
+            px0 = max(lo_x // SUBPIXEL, tx0)
+            px1 = min(hi_x // SUBPIXEL, tx1)
+            py0 = max(lo_y // SUBPIXEL, ty0)
+            py1 = min(hi_y // SUBPIXEL, ty1)
+            if px0 > px1 or py0 > py1:
+                continue
+            # edge i is opposite vertex i: E_i = A_i X + B_i Y + C_i, >= 0 inside (CCW)
+            a0 = y1 - y2
+            b0_ = x2 - x1
+            a1 = y2 - y0
+            b1_ = x0 - x2
+            a2 = y0 - y1
+            b2_ = x1 - x0
+            c0 = -(a0 * x1 + b0_ * y1) - (0 if _owned(a0, b0_) else 1)
+            c1 = -(a1 * x2 + b1_ * y2) - (0 if _owned(a1, b1_) else 1)
+            c2 = -(a2 * x0 + b2_ * y0) - (0 if _owned(a2, b2_) else 1)
+            for s in range(ns):
+                e0s[s] = a0 * sox[s] + b0_ * soy[s]
+                e1s[s] = a1 * sox[s] + b1_ * soy[s]
+                e2s[s] = a2 * sox[s] + b2_ * soy[s]
+            pa = rec_plane[t, 0]
+            pb = rec_plane[t, 1]
+            pc = rec_plane[t, 2]
+            step0 = a0 << SUBPIXEL_BITS
+            step1 = a1 << SUBPIXEL_BITS
+            step2 = a2 << SUBPIXEL_BITS
+            tid = np.int32(t + id_base)
+            for py in range(py0, py1 + 1):
+                yf = py << SUBPIXEL_BITS
+                xf = px0 << SUBPIXEL_BITS
+                r0 = a0 * xf + b0_ * yf + c0
+                r1 = a1 * xf + b1_ * yf + c1
+                r2 = a2 * xf + b2_ * yf + c2
+                row = (py - ty0) * tw - tx0
+                for px in range(px0, px1 + 1):
+                    for s in range(ns):
+                        e0 = r0 + e0s[s]
+                        e1 = r1 + e1s[s]
+                        e2 = r2 + e2s[s]
+                        if (e0 | e1 | e2) >= 0:
+                            d = np.float32(pa * (px + sfx[s]) + pb * (py + sfy[s]) + pc)
+                            q = (row + px) * ns + s
+                            if d < zb[q] or not depth_test:
+                                zb[q] = d
+                                ib[q] = tid
+                    r0 += step0
+                    r1 += step1
+                    r2 += step2
+        for yy in range(th):
+            for xx in range(tw):
+                for s in range(ns):
+                    q = (yy * tw + xx) * ns + s
+                    depth_buf[ty0 + yy, tx0 + xx, s] = zb[q]
+                    id_buf[ty0 + yy, tx0 + xx, s] = ib[q]

@@ -1,0 +1,309 @@
+"""Numba kernels of the geometry stage: vertex pass, trivial reject, homogeneous
+clipping, perspective divide, viewport, fixed-point snapping, culling.
+
+Private: no validation here. Every kernel takes contiguous arrays and writes
+into preallocated outputs. The public entry is :mod:`cgkit.raster.setup`.
+
+Record layout (one record per rasterizable (sub-)triangle, in face order):
+
+* ``rec_face[t]``  index of the original face;
+* ``rec_map[t]``   ``-1``: the record's vertices are the face's (0, 1, 2);
+  ``-2``: they are (0, 2, 1) (winding flipped to counter-clockwise);
+  ``k >= 0``: the record is a clipped piece, ``side_clip[k]`` holds its three
+  clip-space vertices and ``side_map[k]`` (3, 3) their barycentrics with
+  respect to the original face (row i = barycentric of vertex i);
+* ``rec_xy[t]``    the snapped vertices ``X0, Y0, X1, Y1, X2, Y2`` in
+  1/256 pixel units, counter-clockwise in screen space (y up);
+* ``rec_plane[t]`` the screen-linear depth plane ``depth = a x + b y + c``
+  through the snapped vertices (x, y in pixels).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._numba import jit, pjit, prange
+
+SUBPIXEL_BITS = 8
+SUBPIXEL = 1 << SUBPIXEL_BITS  # 256 fixed-point steps per pixel
+GUARD_BAND = 1 << 17  # pixels beyond each screen side that need no x/y clipping
+EPS_W = 1e-7  # clip-space w must exceed this after clipping
+
+# outcode bits (set = outside)
+NEAR, EPSW, FAR = 1, 2, 4
+RIGHT, LEFT, TOP, BOTTOM = 8, 16, 32, 64
+G_RIGHT, G_LEFT, G_TOP, G_BOTTOM = 128, 256, 512, 1024
+REJECT_MASK = NEAR | EPSW | FAR | RIGHT | LEFT | TOP | BOTTOM
+GUARD_MASK = G_RIGHT | G_LEFT | G_TOP | G_BOTTOM
+MAX_POLY = 12
+
+
+@pjit
+def vertex_kernel(clip, width, height, gx, gy, vscr, vfix, vcode):
+    """Per vertex: outcode, screen position (unsnapped), depth, 1/w, snapped position.
+
+    ``vscr[i] = (x_screen, y_screen, depth, 1/w)``, ``vfix[i] = (X, Y)``
+    (1/256 pixel units). Only meaningful where the vertex needs no clipping.
+    """
+    n = clip.shape[0]
+    hw = 0.5 * width
+    hh = 0.5 * height
+    for i in prange(n):
+        x = clip[i, 0]
+        y = clip[i, 1]
+        z = clip[i, 2]
+        w = clip[i, 3]
+        c = 0
+        if w - z < 0.0:
+            c |= NEAR
+        if w < EPS_W:
+            c |= EPSW
+        if w + z < 0.0:
+            c |= FAR
+        if x > w:
+            c |= RIGHT
+        if x < -w:
+            c |= LEFT
+        if y > w:
+            c |= TOP
+        if y < -w:
+            c |= BOTTOM
+        if x > gx * w:
+            c |= G_RIGHT
+        if x < -gx * w:
+            c |= G_LEFT
+        if y > gy * w:
+            c |= G_TOP
+        if y < -gy * w:
+            c |= G_BOTTOM
+        vcode[i] = c
+        if (c & (EPSW | GUARD_MASK)) == 0:
+            iw = 1.0 / w
+            sx = (x * iw + 1.0) * hw
+            sy = (y * iw + 1.0) * hh
+            vscr[i, 0] = sx
+            vscr[i, 1] = sy
+            vscr[i, 2] = 0.5 - 0.5 * z * iw
+            vscr[i, 3] = iw
+            vfix[i, 0] = np.int32(np.floor(sx * SUBPIXEL + 0.5))
+            vfix[i, 1] = np.int32(np.floor(sy * SUBPIXEL + 0.5))
+        else:
+            vscr[i, 0] = 0.0
+            vscr[i, 1] = 0.0
+            vscr[i, 2] = 0.0
+            vscr[i, 3] = 0.0
+            vfix[i, 0] = 0
+            vfix[i, 1] = 0
+
+
+@jit
+def _plane_distance(p, x, y, z, w, gx, gy):
+    if p == NEAR:
+        return w - z
+    if p == EPSW:
+        return w - EPS_W
+    if p == FAR:
+        return w + z
+    if p == G_RIGHT:
+        return gx * w - x
+    if p == G_LEFT:
+        return gx * w + x
+    if p == G_TOP:
+        return gy * w - y
+    return gy * w + y
+
+
+@jit
+def _triangle_setup(x0, y0, x1, y1, x2, y2, d0, d1, d2, width, height, cull):
+    """Area sign, culling and screen reject of a snapped triangle.
+
+    Returns 0 (skip), 1 (keep as is, counter-clockwise) or 2 (keep with
+    vertices 1 and 2 swapped).
+    """
+    area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+    if area == 0:
+        return 0
+    if area < 0 and cull:
+        return 0
+    lo_x = min(x0, min(x1, x2))
+    hi_x = max(x0, max(x1, x2))
+    lo_y = min(y0, min(y1, y2))
+    hi_y = max(y0, max(y1, y2))
+    if hi_x < 0 or hi_y < 0 or lo_x >= width * SUBPIXEL or lo_y >= height * SUBPIXEL:
+        return 0
+    return 1 if area > 0 else 2
+
+
+@jit
+def _write_record(t, face, mapcode, x0, y0, x1, y1, x2, y2, d0, d1, d2,
+                  rec_face, rec_map, rec_xy, rec_plane):
+    rec_face[t] = face
+    rec_map[t] = mapcode
+    rec_xy[t, 0] = x0
+    rec_xy[t, 1] = y0
+    rec_xy[t, 2] = x1
+    rec_xy[t, 3] = y1
+    rec_xy[t, 4] = x2
+    rec_xy[t, 5] = y2
+    s = 1.0 / SUBPIXEL
+    fx0 = x0 * s
+    fy0 = y0 * s
+    ex1 = (x1 - x0) * s
+    ey1 = (y1 - y0) * s
+    ex2 = (x2 - x0) * s
+    ey2 = (y2 - y0) * s
+    area = ex1 * ey2 - ex2 * ey1
+    a = ((d1 - d0) * ey2 - (d2 - d0) * ey1) / area
+    b = (ex1 * (d2 - d0) - ex2 * (d1 - d0)) / area
+    rec_plane[t, 0] = a
+    rec_plane[t, 1] = b
+    rec_plane[t, 2] = d0 - a * fx0 - b * fy0
+
+
+@jit
+def _clip_face(f, faces, clip, planes, width, height, cull, gx, gy, write, t0, k0,
+               rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map):
+    """Clip one face against the set bits of ``planes``; return the record count.
+
+    Sutherland-Hodgman in homogeneous clip space; every intersection is
+    computed from the inside vertex towards the outside one so that the two
+    faces sharing an edge produce bit-identical new vertices (watertight).
+    The polygon is fanned from its first vertex.
+    """
+    pa = np.empty((MAX_POLY, 7))  # x, y, z, w, b0, b1, b2
+    pb = np.empty((MAX_POLY, 7))
+    n = 3
+    for i in range(3):
+        v = faces[f, i]
+        for j in range(4):
+            pa[i, j] = clip[v, j]
+        for j in range(3):
+            pa[i, 4 + j] = 1.0 if i == j else 0.0
+    bit = 1
+    while bit <= G_BOTTOM and n >= 3:
+        if planes & bit:
+            m = 0
+            for i in range(n):
+                k = i + 1 if i + 1 < n else 0
+                di = _plane_distance(bit, pa[i, 0], pa[i, 1], pa[i, 2], pa[i, 3], gx, gy)
+                dk = _plane_distance(bit, pa[k, 0], pa[k, 1], pa[k, 2], pa[k, 3], gx, gy)
+                ini = di >= 0.0
+                ink = dk >= 0.0
+                if ini:
+                    for j in range(7):
+                        pb[m, j] = pa[i, j]
+                    m += 1
+                if ini != ink:
+                    if ini:
+                        a, b, da, db = i, k, di, dk
+                    else:
+                        a, b, da, db = k, i, dk, di
+                    s = da / (da - db)
+                    for j in range(7):
+                        pb[m, j] = pa[a, j] + s * (pa[b, j] - pa[a, j])
+                    m += 1
+            n = m
+            pa, pb = pb, pa
+        bit <<= 1
+    count = 0
+    if n < 3:
+        return 0
+    hw = 0.5 * width
+    hh = 0.5 * height
+    xs = np.empty(MAX_POLY, np.int64)
+    ys = np.empty(MAX_POLY, np.int64)
+    ds = np.empty(MAX_POLY)
+    for i in range(n):
+        iw = 1.0 / pa[i, 3]
+        xs[i] = np.int64(np.floor((pa[i, 0] * iw + 1.0) * hw * SUBPIXEL + 0.5))
+        ys[i] = np.int64(np.floor((pa[i, 1] * iw + 1.0) * hh * SUBPIXEL + 0.5))
+        ds[i] = 0.5 - 0.5 * pa[i, 2] * iw
+    for i in range(1, n - 1):
+        a, b, c = 0, i, i + 1
+        r = _triangle_setup(xs[a], ys[a], xs[b], ys[b], xs[c], ys[c], ds[a], ds[b], ds[c],
+                            width, height, cull)
+        if r == 0:
+            continue
+        if r == 2:
+            b, c = c, b
+        if write:
+            t = t0 + count
+            k = k0 + count
+            _write_record(t, f, k, xs[a], ys[a], xs[b], ys[b], xs[c], ys[c], ds[a], ds[b], ds[c],
+                          rec_face, rec_map, rec_xy, rec_plane)
+            for j in range(4):
+                side_clip[k, 0, j] = pa[a, j]
+                side_clip[k, 1, j] = pa[b, j]
+                side_clip[k, 2, j] = pa[c, j]
+            for j in range(3):
+                side_map[k, 0, j] = pa[a, 4 + j]
+                side_map[k, 1, j] = pa[b, 4 + j]
+                side_map[k, 2, j] = pa[c, 4 + j]
+        count += 1
+    return count
+
+
+@jit
+def _face(f, faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy, write, t0, k0,
+          rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map):
+    """Records of face ``f``: returns (count, clipped)."""
+    i0 = faces[f, 0]
+    i1 = faces[f, 1]
+    i2 = faces[f, 2]
+    c0 = vcode[i0]
+    c1 = vcode[i1]
+    c2 = vcode[i2]
+    if (c0 & c1 & c2 & REJECT_MASK) != 0:
+        return 0, False
+    planes = (c0 | c1 | c2) & clipmask
+    if planes != 0:
+        n = _clip_face(f, faces, clip, planes, width, height, cull, gx, gy, write, t0, k0,
+                       rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map)
+        return n, True
+    x0 = np.int64(vfix[i0, 0])
+    y0 = np.int64(vfix[i0, 1])
+    x1 = np.int64(vfix[i1, 0])
+    y1 = np.int64(vfix[i1, 1])
+    x2 = np.int64(vfix[i2, 0])
+    y2 = np.int64(vfix[i2, 1])
+    d0 = vscr[i0, 2]
+    d1 = vscr[i1, 2]
+    d2 = vscr[i2, 2]
+    r = _triangle_setup(x0, y0, x1, y1, x2, y2, d0, d1, d2, width, height, cull)
+    if r == 0:
+        return 0, False
+    if write:
+        if r == 1:
+            _write_record(t0, f, -1, x0, y0, x1, y1, x2, y2, d0, d1, d2,
+                          rec_face, rec_map, rec_xy, rec_plane)
+        else:
+            _write_record(t0, f, -2, x0, y0, x2, y2, x1, y1, d0, d2, d1,
+                          rec_face, rec_map, rec_xy, rec_plane)
+    return 1, False
+
+
+@pjit
+def face_count_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy,
+                      n_rec, n_side):
+    """Count pass: records per face (``n_rec``) and clipped records (``n_side``)."""
+    dummy_i = np.empty(0, np.int32)
+    dummy_xy = np.empty((0, 6), np.int32)
+    dummy_p = np.empty((0, 3))
+    dummy_c = np.empty((0, 3, 4))
+    dummy_m = np.empty((0, 3, 3))
+    for f in prange(faces.shape[0]):
+        n, clipped = _face(f, faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy,
+                           False, 0, 0, dummy_i, dummy_i, dummy_xy, dummy_p, dummy_c, dummy_m)
+        n_rec[f] = n
+        n_side[f] = n if clipped else 0
+
+
+@pjit
+def face_write_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy,
+                      n_rec, rec_off, side_off, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map):
+    """Write pass: each face writes its records at ``rec_off[f]`` (and ``side_off[f]``)."""
+    for f in prange(faces.shape[0]):
+        if n_rec[f] == 0:
+            continue
+        _face(f, faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy,
+              True, rec_off[f], side_off[f], rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map)

@@ -1,0 +1,126 @@
+"""The ``Framebuffer``: the buffers a render produces, indexed ``[y, x]`` with y up."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+__all__ = ["Framebuffer", "top_row_first"]
+
+
+def top_row_first(buffer):
+    """The one conversion from a y-up buffer to an image with the top row first.
+
+    Parameters
+    ----------
+    buffer : array_like, shape (H, W, ...)
+        A buffer indexed ``[y, x]`` in screen space (row 0 at the bottom).
+
+    Returns
+    -------
+    ndarray, shape (H, W, ...)
+        A new array, rows reversed: row 0 is the top of the picture, as image
+        files and image libraries expect.
+
+    Examples
+    --------
+    >>> top_row_first([[0, 0], [1, 1]])
+    array([[1, 1],
+           [0, 0]])
+    """
+    a = np.asarray(buffer)
+    if a.ndim < 2:
+        raise ValueError(f"`buffer` must have at least 2 dimensions (H, W, ...); got shape {a.shape}")
+    return np.ascontiguousarray(a[::-1])
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Framebuffer:
+    """Color, depth and visibility buffers of a render.
+
+    All buffers are indexed ``[y, x]`` (``[y, x, s]`` per sample) in screen
+    space: row 0 is the bottom row, pixel ``(x, y)`` is centered at
+    ``(x + 0.5, y + 0.5)``. Use :meth:`image` (or :func:`top_row_first`) to
+    get a top-row-first picture.
+
+    Attributes
+    ----------
+    color : ndarray, shape (H, W, C), float32
+        Resolved color (linear). Pixels nothing covers hold the clear color
+        (0 by default). Values are whatever the fragment functions returned
+        (not clipped).
+    depth : ndarray, shape (H, W), float32
+        ``(1 - z_ndc) / 2`` (OpenGL's window depth), clear value 1.0. With
+        several samples per pixel: the minimum over the pixel's samples.
+    triangle_id : ndarray, shape (H, W), int64
+        Face index (within its draw call) of the visible surface, -1 where
+        nothing is drawn. With several samples: the face of the sample with
+        the minimum depth (ties: the lowest sample index), i.e. the sample
+        ``depth`` reports; -1 only where no sample is covered.
+    draw_id : ndarray, shape (H, W), int64
+        Index of the draw call of ``triangle_id`` (-1 where nothing is drawn).
+    sample_offsets : ndarray, shape (S, 2), float64
+        The sample positions within a pixel (see :func:`sample_pattern`).
+    antialias : str
+        ``'none'`` (one sample), ``'msaa'`` or ``'ssaa'``.
+    sample_depth : ndarray, shape (H, W, S), float32, or None
+        Per-sample depth (None with one sample).
+    sample_triangle_id, sample_draw_id : ndarray, shape (H, W, S), int64, or None
+        Per-sample face and draw-call ids (None with one sample).
+    sample_color : ndarray, shape (H, W, S, C), float32, or None
+        Per-sample color before the resolve: always for SSAA; for MSAA only
+        when a non-box resolve filter needed it; else None (MSAA with the box
+        filter accumulates pixel colors directly and stores no sample colors).
+    """
+
+    color: np.ndarray
+    depth: np.ndarray
+    triangle_id: np.ndarray
+    draw_id: np.ndarray
+    sample_offsets: np.ndarray
+    antialias: str = "none"
+    sample_depth: np.ndarray | None = None
+    sample_triangle_id: np.ndarray | None = None
+    sample_draw_id: np.ndarray | None = None
+    sample_color: np.ndarray | None = None
+
+    @property
+    def width(self) -> int:
+        """Width W in pixels."""
+        return int(self.color.shape[1])
+
+    @property
+    def height(self) -> int:
+        """Height H in pixels."""
+        return int(self.color.shape[0])
+
+    @property
+    def samples(self) -> int:
+        """Samples per pixel S."""
+        return int(self.sample_offsets.shape[0])
+
+    @property
+    def coverage(self) -> np.ndarray:
+        """(H, W) float64: fraction of each pixel's samples covered by any triangle."""
+        if self.sample_triangle_id is None:
+            return (self.triangle_id >= 0).astype(np.float64)
+        return (self.sample_triangle_id >= 0).mean(axis=2)
+
+    def image(self, buffer: str = "color") -> np.ndarray:
+        """A buffer as a top-row-first image (via :func:`top_row_first`).
+
+        Parameters
+        ----------
+        buffer : str
+            Name of a buffer attribute: ``'color'`` (default), ``'depth'``,
+            ``'triangle_id'``, ``'draw_id'`` or a per-sample buffer.
+        """
+        names = ("color", "depth", "triangle_id", "draw_id", "sample_depth", "sample_triangle_id",
+                 "sample_draw_id", "sample_color")
+        if buffer not in names:
+            raise ValueError(f"`buffer` must be one of {', '.join(map(repr, names))}; got {buffer!r}")
+        a = getattr(self, buffer)
+        if a is None:
+            raise ValueError(f"`buffer` {buffer!r} is not stored in this framebuffer")
+        return top_row_first(a)

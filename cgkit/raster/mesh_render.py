@@ -1,0 +1,125 @@
+"""``render_mesh``: draw a mesh with a simple default look (normals, depth, shaded)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._validate import as_faces, as_points, check_choice
+from ..transform import Camera
+from . import _mesh_kernels as M
+from .render import DrawCall, render
+
+__all__ = ["MODES", "render_mesh", "vertex_normals"]
+
+#: The documented ``render_mesh`` modes.
+MODES = ("normal", "depth", "shaded")
+
+
+def vertex_normals(vertices, faces):
+    """Area-weighted unit vertex normals.
+
+    Parameters
+    ----------
+    vertices : array_like, shape (N, 3)
+    faces : array_like, shape (F, 3), int
+        Counter-clockwise seen from outside.
+
+    Returns
+    -------
+    ndarray, shape (N, 3), float64
+        ``normalize(sum_f (v1 - v0) x (v2 - v0))`` over the faces at each
+        vertex (each face's cross product is twice its area times its unit
+        normal: area weighting, as libigl's default). Zero for vertices
+        without faces or whose sum vanishes.
+    """
+    v = as_points("vertices", vertices, 3)
+    f = as_faces("faces", faces, v.shape[0])
+    out = np.empty_like(v)
+    M.area_weighted_normals_kernel(v, f, out)
+    return out
+
+
+def render_mesh(vertices, faces, camera, *, width, height, samples=1, mode="normal", normals=None,
+                cull_backfaces=False, model=None, **options):
+    """Render a triangle mesh with a default fragment function.
+
+    Parameters
+    ----------
+    vertices : array_like, shape (N, 3)
+        World-space positions (or model space with ``model``).
+    faces : array_like, shape (F, 3), int
+        Counter-clockwise seen from outside.
+    camera : Camera
+        MVP is ``camera.model_view_projection(model)``; its aspect is used
+        as given (match it to ``width / height`` yourself).
+    width, height : int
+        Framebuffer size.
+    samples : int
+        Samples per pixel (MSAA by default; see :func:`render`).
+    mode : {'normal', 'depth', 'shaded'}
+        ``'normal'``: color ``n * 0.5 + 0.5`` of the normalized,
+        perspective-correct interpolated normal. ``'depth'``: the
+        fragment's depth ``(1 - z_ndc) / 2`` in all three channels.
+        ``'shaded'``: grey ``0.1 + 0.7 max(0, N.L) + 0.2 max(0, N.H)^32``
+        with a head light, ``L = H =`` the unit vector from the surface point
+        to ``camera.eye``.
+    normals : array_like, shape (N, 3), optional
+        Per-vertex normals (in the same space as ``vertices``); default
+        :func:`vertex_normals` (area-weighted).
+    cull_backfaces : bool
+        Drop back faces.
+    model : array_like, shape (4, 4), optional
+        Model matrix. Normals and positions for shading are then taken in
+        model space; the eye is transformed into model space for ``'shaded'``.
+    **options
+        Passed to :func:`render` (``antialias``, ``pattern``, ...).
+
+    Returns
+    -------
+    Framebuffer
+        Color (H, W, 3) in [0, 1], clear color 0.
+
+    Examples
+    --------
+    >>> import trimesh
+    >>> from cgkit.transform import Camera
+    >>> s = trimesh.creation.icosphere(subdivisions=2)
+    >>> fb = render_mesh(s.vertices, s.faces, Camera(eye=(0, 0, 3)), width=32, height=32)
+    >>> fb.color.shape, bool((fb.triangle_id >= 0).any())
+    ((32, 32, 3), True)
+    """
+    if not isinstance(camera, Camera):
+        raise TypeError(f"`camera` must be a cgkit.transform.Camera; got {type(camera).__name__}")
+    check_choice("mode", mode, MODES)
+    v = as_points("vertices", vertices, 3)
+    f = as_faces("faces", faces, v.shape[0])
+    mvp = camera.model_view_projection(model)
+    eye = np.asarray(camera.eye, dtype=np.float64)
+    if model is not None:
+        eye = (np.linalg.inv(np.asarray(model, dtype=np.float64)) @ np.append(eye, 1.0))
+        eye = np.ascontiguousarray(eye[:3] / eye[3])
+    if mode == "depth":
+        def fragment(frags):
+            return np.repeat(frags.depth[:, None], 3, axis=1)
+        attrs = {}
+    else:
+        if normals is None:
+            n = np.empty_like(v)
+            M.area_weighted_normals_kernel(v, f, n)
+        else:
+            n = as_points("normals", normals, 3)
+            if n.shape[0] != v.shape[0]:
+                raise ValueError(f"`normals` must have one row per vertex ({v.shape[0]}); got {n.shape[0]}")
+        attrs = {"normal": n}
+        if mode == "normal":
+            def fragment(frags):
+                out = np.empty((len(frags), 3))
+                M.normal_color_kernel(n, f, frags.triangle_id, frags.barycentric, out)
+                return out
+        else:
+            def fragment(frags):
+                out = np.empty((len(frags), 3))
+                M.headlight_kernel(n, v, f, frags.triangle_id, frags.barycentric, eye, out)
+                return out
+    draw = DrawCall(v, f, mvp, fragment, attrs, cull_backfaces)
+    return render([draw], width=width, height=height, samples=samples, **options)

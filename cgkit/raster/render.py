@@ -1,0 +1,302 @@
+"""Draw calls into one framebuffer: ``render`` and the single-call ``rasterize``.
+
+The pipeline, stage by stage as in the course:
+
+1. vertex processing: ``clip = [v, 1] @ transform.T`` (or clip-space input);
+2. triangle processing (:func:`triangle_setup`): trivial reject, near-plane
+   (and guard-band, optional far) clipping in clip space, divide, viewport,
+   snapping, culling;
+3. rasterization (:func:`visibility_pass`): tiles, exact integer edge
+   functions, top-left fill rule;
+4. framebuffer operations: strict ``less`` depth test per sample (equal
+   depths keep the earlier triangle and the earlier draw call);
+5. deferred fragment processing (:func:`shade_draw`): one fragment-function
+   call per draw call with only the visible samples; then the resolve.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Callable, Mapping
+
+import numpy as np
+
+from .._validate import as_faces, as_matrix, as_points, as_positive_int, check_choice, check_finite
+from .framebuffer import Framebuffer
+from .resolve import resolve
+from .samples import sample_pattern
+from .setup import MAX_RESOLUTION, triangle_setup
+from .shading import shade_draw
+from .visibility import painter_order, visibility_pass
+from . import _fragment_kernels as F
+
+__all__ = ["DrawCall", "render", "rasterize"]
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class DrawCall:
+    """One mesh with its own transform and fragment function.
+
+    Parameters
+    ----------
+    vertices : array_like, shape (N, 3) or (N, 4)
+        Positions. (N, 3) are points (w = 1) mapped by ``transform``; (N, 4)
+        are homogeneous and also mapped by ``transform`` (clip space when
+        ``transform`` is None).
+    faces : array_like, shape (F, 3), int
+        Vertex indices; counter-clockwise on screen is the front face.
+    transform : array_like, shape (4, 4), optional
+        Model-view-projection matrix (identity when None).
+    fragment : callable, optional
+        ``fragment(frags: Fragments) -> (M, C)`` colors. None: every
+        fragment is 1 in every channel (a coverage mask).
+    attributes : mapping of str to array_like, shape (N, k), optional
+        Per-vertex attributes, interpolated perspective-correctly on request
+        (``frags.attribute(name)``).
+    cull_backfaces : bool
+        Drop triangles that are clockwise on screen.
+
+    Raises
+    ------
+    ValueError, TypeError
+        On invalid shapes, dtypes, non-finite values or out-of-range indices,
+        naming the argument (checked on construction).
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    transform: np.ndarray | None = None
+    fragment: Callable | None = None
+    attributes: Mapping[str, np.ndarray] = dataclasses.field(default_factory=dict)
+    cull_backfaces: bool = False
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        v = as_points("vertices", self.vertices, (3, 4))
+        set_(self, "vertices", v)
+        set_(self, "faces", as_faces("faces", self.faces, v.shape[0]))
+        if self.transform is not None:
+            set_(self, "transform", as_matrix("transform", self.transform))
+        if self.fragment is not None and not callable(self.fragment):
+            raise TypeError(f"`fragment` must be callable or None; got {type(self.fragment).__name__}")
+        if not isinstance(self.attributes, Mapping):
+            raise TypeError(f"`attributes` must be a mapping of names to (N, k) arrays; got "
+                            f"{type(self.attributes).__name__}")
+        attrs = {}
+        for name, a in self.attributes.items():
+            if not isinstance(name, str):
+                raise TypeError(f"`attributes` keys must be strings; got {name!r}")
+            arr = np.asarray(a) if not isinstance(a, np.ndarray) else a
+            if arr.ndim == 1:
+                arr = arr[:, None]
+            arr = as_points(f"attributes[{name!r}]", arr, range(1, 65))
+            if arr.shape[0] != v.shape[0]:
+                raise ValueError(f"`attributes[{name!r}]` must have one row per vertex ({v.shape[0]}); "
+                                 f"got {arr.shape[0]}")
+            attrs[name] = arr
+        set_(self, "attributes", attrs)
+        if not isinstance(self.cull_backfaces, (bool, np.bool_)):
+            raise TypeError(f"`cull_backfaces` must be a bool; got {type(self.cull_backfaces).__name__}")
+
+    def clip_positions(self) -> np.ndarray:
+        """(N, 4) clip-space positions ``[v, 1] @ transform.T``."""
+        v = self.vertices
+        if v.shape[1] == 3:
+            v = np.concatenate([v, np.ones((v.shape[0], 1))], axis=1)
+        clip = v if self.transform is None else v @ self.transform.T
+        clip = np.ascontiguousarray(clip, dtype=np.float64)
+        if clip.size and not np.isfinite(clip).all():
+            check_finite("vertices (after `transform`)", clip)
+        return clip
+
+
+def _check_size(width, height):
+    w = as_positive_int("width", width)
+    h = as_positive_int("height", height)
+    for name, v in (("width", w), ("height", h)):
+        if v > MAX_RESOLUTION:
+            raise ValueError(f"`{name}` must be <= {MAX_RESOLUTION}; got {v}")
+    return w, h
+
+
+def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotated", visibility="zbuffer",
+           clip_far=False, clear_color=None, filter="box", filter_radius=None, tile_size=None):
+    """Render draw calls into one framebuffer, depth-tested against each other.
+
+    Parameters
+    ----------
+    draws : sequence of DrawCall
+        Drawn in order; each with its own transform and fragment function.
+    width, height : int
+        Framebuffer size in pixels, each in [1, 32768].
+    samples : int
+        Samples per pixel (a perfect square: 1, 4, 9, 16, ...).
+    antialias : {'msaa', 'ssaa'}
+        With ``samples > 1``: ``'msaa'`` tests coverage and depth per sample
+        and shades once per pixel per triangle (at the centroid of its
+        covered samples); ``'ssaa'`` shades every sample.
+    pattern : {'rotated', 'regular', 'jittered'}
+        Sample pattern (:func:`sample_pattern`).
+    visibility : {'zbuffer', 'painter'}
+        ``'zbuffer'``: per-sample strict ``less`` depth test (equal depths keep
+        the earlier triangle / draw call). ``'painter'``: within each draw
+        call, triangles sorted far to near by centroid depth and painted
+        over each other without a depth test (draw calls in order); wrong
+        for cyclically overlapping triangles, kept to show why the z-buffer
+        exists.
+    clip_far : bool
+        Clip triangles against the far plane (otherwise fragments behind it
+        fail the depth test against the clear depth 1).
+    clear_color : array_like, shape (C,), optional
+        Background color; its length sets the channel count C (default
+        three zeros). Fragment functions must return C channels.
+    filter : {'box', 'tent', 'gaussian'} or callable
+        Reconstruction filter of the resolve (:func:`resolve`).
+    filter_radius : float, optional
+        Radius for a callable filter.
+    tile_size : int, optional
+        Screen tile edge in pixels (default 64 / 32 / 16 by samples).
+
+    Returns
+    -------
+    Framebuffer
+
+    Raises
+    ------
+    ValueError, TypeError
+        On invalid arguments, naming them, before any rendering.
+
+    Notes
+    -----
+    Depth is ``(1 - z_ndc) / 2``, interpolated linearly in screen space from
+    the snapped vertices. Visible samples store a record id (triangle or
+    clipped piece); afterwards each draw call's fragment function is called
+    once with all of its visible fragments (deferred shading: overdraw costs
+    no shading). The box resolve averages the pixel's samples.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> d = DrawCall([[-1, -1, 0], [1, -1, 0], [-1, 1, 0]], [[0, 1, 2]])
+    >>> fb = render([d], width=4, height=4)
+    >>> fb.triangle_id[::-1]  # top row first
+    array([[-1, -1, -1, -1],
+           [ 0, -1, -1, -1],
+           [ 0,  0, -1, -1],
+           [ 0,  0,  0, -1]])
+
+    The pixel centers on the diagonal belong to the edge's other side (top-left rule).
+    """
+    w, h = _check_size(width, height)
+    draws = list(draws) if not isinstance(draws, DrawCall) else [draws]
+    for i, d in enumerate(draws):
+        if not isinstance(d, DrawCall):
+            raise TypeError(f"`draws[{i}]` must be a DrawCall; got {type(d).__name__}")
+    offsets = sample_pattern(samples, pattern)
+    s = offsets.shape[0]
+    check_choice("antialias", antialias, ("msaa", "ssaa"))
+    check_choice("visibility", visibility, ("zbuffer", "painter"))
+    if not isinstance(clip_far, (bool, np.bool_)):
+        raise TypeError(f"`clip_far` must be a bool; got {type(clip_far).__name__}")
+    clear = np.zeros(3) if clear_color is None else as_points("clear_color", clear_color, range(1, 65),
+                                                                allow_single=True).reshape(-1)
+    ch = clear.shape[0]
+    if not (isinstance(filter, str) or callable(filter)):
+        raise TypeError(f"`filter` must be a filter name or a callable; got {type(filter).__name__}")
+    if isinstance(filter, str):
+        check_choice("filter", filter, ("box", "tent", "gaussian"))
+    if callable(filter) and filter_radius is None:
+        raise ValueError("`filter_radius` is required with a callable `filter`")
+    if tile_size is not None:
+        tile_size = as_positive_int("tile_size", tile_size)
+    mode = "none" if s == 1 else antialias
+    box = isinstance(filter, str) and filter == "box" and filter_radius is None
+
+    # visibility pass, draw call after draw call, into shared sample buffers
+    depth_buf = np.ones((h, w, s), np.float32)
+    id_buf = np.full((h, w, s), -1, np.int32)
+    geoms, bases = [], []
+    base = 0
+    for d in draws:
+        g = triangle_setup(d.clip_positions(), d.faces, w, h, cull_backfaces=d.cull_backfaces,
+                           clip_far=bool(clip_far))
+        if base + g.n_records >= 2**31 - 1:
+            raise ValueError("`draws`: more than 2**31 - 2 triangles in total after clipping")
+        order = painter_order(g) if visibility == "painter" else np.arange(g.n_records, dtype=np.int32)
+        visibility_pass(g, order, offsets, depth_buf, id_buf, base, depth_test=visibility == "zbuffer",
+                        tile_size=tile_size)
+        geoms.append(g)
+        bases.append(base)
+        base += g.n_records
+
+    # ids: record -> (draw, face); per pixel the nearest sample
+    rec_face = np.concatenate([g.rec_face for g in geoms] + [np.empty(0, np.int32)]).astype(np.int64)
+    rec_draw = np.concatenate([np.full(g.n_records, k, np.int64) for k, g in enumerate(geoms)]
+                              + [np.empty(0, np.int64)])
+    sample_face = np.empty((h, w, s), np.int64)
+    sample_draw = np.empty((h, w, s), np.int64)
+    tri = np.empty((h, w), np.int64)
+    drw = np.empty((h, w), np.int64)
+    depth = np.empty((h, w), np.float32)
+    F.resolve_ids_kernel(id_buf, depth_buf, rec_face, rec_draw, sample_face, sample_draw, tri, drw, depth)
+
+    # deferred shading, one fragment call per draw call
+    sample_color = None
+    if mode == "none":
+        target = np.empty((h * w, ch))
+        target[:] = clear
+    elif mode == "msaa" and box:
+        target = np.zeros((h * w, ch))
+    else:
+        target = np.empty((h, w, s, ch))
+        target[:] = clear
+    for k, (d, g) in enumerate(zip(draws, geoms)):
+        shade_draw(k, d, g, bases[k], id_buf, offsets, mode, ch, target, filter_is_box=box)
+
+    if mode == "none":
+        color = target.reshape(h, w, ch)
+    elif mode == "msaa" and box:
+        uncovered = (id_buf < 0).sum(axis=2) / s
+        color = target.reshape(h, w, ch) + uncovered[..., None] * clear
+    else:
+        sample_color = target.astype(np.float32)
+        color = resolve(target, offsets, filter, filter_radius)
+    one = s == 1
+    return Framebuffer(
+        color=np.ascontiguousarray(color, dtype=np.float32), depth=depth, triangle_id=tri, draw_id=drw,
+        sample_offsets=offsets, antialias=mode,
+        sample_depth=None if one else depth_buf, sample_triangle_id=None if one else sample_face,
+        sample_draw_id=None if one else sample_draw, sample_color=sample_color)
+
+
+def rasterize(clip_positions, faces, *, width, height, samples=1, fragment=None, attributes=None,
+              cull_backfaces=False, **options):
+    """Rasterize one batch of clip-space triangles (a single draw call).
+
+    Parameters
+    ----------
+    clip_positions : array_like, shape (N, 4)
+        Homogeneous clip-space positions (e.g. ``[v, 1] @ mvp.T``).
+    faces : array_like, shape (F, 3), int
+        Vertex indices.
+    width, height : int
+        Framebuffer size.
+    samples : int
+        Samples per pixel (see :func:`render`).
+    fragment : callable, optional
+        Fragment function (see :class:`DrawCall`); None gives a coverage mask.
+    attributes : mapping, optional
+        Per-vertex attributes for the fragment function.
+    cull_backfaces : bool
+        Drop clockwise (back-facing) triangles.
+    **options
+        Passed to :func:`render` (``antialias``, ``pattern``, ``visibility``,
+        ``clip_far``, ``clear_color``, ``filter``, ...).
+
+    Returns
+    -------
+    Framebuffer
+    """
+    cp = as_points("clip_positions", clip_positions, 4)
+    draw = DrawCall(cp, faces, None, fragment, attributes or {}, cull_backfaces)
+    return render([draw], width=width, height=height, samples=samples, **options)

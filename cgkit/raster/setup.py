@@ -1,0 +1,118 @@
+"""Geometry stage (course: vertex and triangle processing) as one function.
+
+``triangle_setup`` turns clip-space vertices and faces into the records the
+rasterizer consumes: trivial reject, homogeneous clipping, perspective divide,
+viewport, fixed-point snapping, back-face culling, zero-area rejection.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from . import _setup_kernels as K
+
+__all__ = ["Geometry", "triangle_setup", "MAX_RESOLUTION"]
+
+#: Largest accepted width or height (keeps fixed-point edge functions exact in int64).
+MAX_RESOLUTION = 1 << 15
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Geometry:
+    """Set-up triangles of one draw call (see :mod:`._setup_kernels` for the layout).
+
+    Attributes
+    ----------
+    faces : (F, 3) int64
+    vscr : (N, 4) float64
+        Per vertex ``(x_screen, y_screen, depth, 1/w)`` (valid where unclipped).
+    rec_face, rec_map : (T,) int32
+    rec_xy : (T, 6) int32
+    rec_plane : (T, 3) float64
+    side_clip : (K, 3, 4) float64
+    side_map : (K, 3, 3) float64
+    """
+
+    faces: np.ndarray
+    vscr: np.ndarray
+    rec_face: np.ndarray
+    rec_map: np.ndarray
+    rec_xy: np.ndarray
+    rec_plane: np.ndarray
+    side_clip: np.ndarray
+    side_map: np.ndarray
+
+    @property
+    def n_records(self) -> int:
+        return int(self.rec_face.shape[0])
+
+
+def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far=False):
+    """Trivial reject, clip, divide, viewport and snap a batch of triangles.
+
+    Parameters
+    ----------
+    clip : ndarray, shape (N, 4), float64, contiguous
+        Clip-space vertex positions (validated by the caller).
+    faces : ndarray, shape (F, 3), int64, contiguous
+        Vertex indices (validated by the caller).
+    width, height : int
+        Framebuffer size.
+    cull_backfaces : bool
+        Drop triangles that are clockwise on screen (counter-clockwise is front).
+    clip_far : bool
+        Clip against the far plane (z_ndc >= -1). Without it, fragments behind
+        the far plane still fail the depth test against the clear depth 1.0.
+
+    Returns
+    -------
+    Geometry
+
+    Notes
+    -----
+    A triangle is rejected when all three vertices lie outside one plane of
+    the view volume (x = +-w, y = +-w, near z = w, far z = -w) or below
+    ``w = EPS_W``. It is clipped (Sutherland-Hodgman, in clip space, before
+    the divide) when a vertex lies in front of the near plane (z > w; for a
+    cgkit perspective this also keeps w >= near > 0), has ``w < EPS_W``, lies
+    outside the guard band (``GUARD_BAND`` pixels beyond each screen edge),
+    or, with ``clip_far``, behind the far plane. Near-plane clipping alone
+    yields at most two triangles; every piece carries the barycentrics of its
+    vertices with respect to the original face. Vertices are then snapped to
+    1/256 pixel; triangles whose snapped area is zero are skipped.
+    """
+    n = clip.shape[0]
+    gx = 1.0 + 2.0 * K.GUARD_BAND / width
+    gy = 1.0 + 2.0 * K.GUARD_BAND / height
+    vscr = np.empty((n, 4))
+    vfix = np.empty((n, 2), np.int32)
+    vcode = np.empty(n, np.int32)
+    if n:
+        K.vertex_kernel(clip, width, height, gx, gy, vscr, vfix, vcode)
+    clipmask = K.NEAR | K.EPSW | K.GUARD_MASK | (K.FAR if clip_far else 0)
+    nf = faces.shape[0]
+    n_rec = np.empty(nf, np.int32)
+    n_side = np.empty(nf, np.int32)
+    if nf:
+        K.face_count_kernel(faces, clip, vscr, vfix, vcode, width, height, bool(cull_backfaces), clipmask,
+                            gx, gy, n_rec, n_side)
+    rec_off = np.zeros(nf + 1, np.int64)
+    np.cumsum(n_rec, out=rec_off[1:])
+    side_off = np.zeros(nf + 1, np.int64)
+    np.cumsum(n_side, out=side_off[1:])
+    t, k = int(rec_off[-1]), int(side_off[-1])
+    if t >= 2**31 - 1:
+        raise ValueError(f"`faces`: too many triangles after clipping ({t}); at most 2**31 - 2 per draw call")
+    rec_face = np.empty(t, np.int32)
+    rec_map = np.empty(t, np.int32)
+    rec_xy = np.empty((t, 6), np.int32)
+    rec_plane = np.empty((t, 3))
+    side_clip = np.empty((k, 3, 4))
+    side_map = np.empty((k, 3, 3))
+    if t:
+        K.face_write_kernel(faces, clip, vscr, vfix, vcode, width, height, bool(cull_backfaces), clipmask,
+                            gx, gy, n_rec, rec_off, side_off, rec_face, rec_map, rec_xy, rec_plane,
+                            side_clip, side_map)
+    return Geometry(faces, vscr, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map)

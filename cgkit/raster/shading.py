@@ -1,0 +1,96 @@
+"""Deferred fragment stage: one fragment-function call per draw call, for the
+visible samples only (the visibility buffer holds record ids per sample)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _fragment_kernels as F
+from .fragments import Fragments
+
+__all__ = ["shade_draw"]
+
+
+def _fragment_geometry(geometry, rec, px, py, width, height, want_derivs):
+    m = rec.shape[0]
+    bary = np.empty((m, 3))
+    depth = np.empty(m)
+    face = np.empty(m, np.int64)
+    bdx = np.empty((m, 3)) if want_derivs else np.empty((m, 3))
+    bdy = np.empty((m, 3)) if want_derivs else np.empty((m, 3))
+    if m:
+        F.fragment_kernel(rec, px, py, geometry.rec_face, geometry.rec_map, geometry.rec_xy, geometry.faces,
+                          geometry.vscr, geometry.side_clip, geometry.side_map, width, height, want_derivs,
+                          bary, depth, face, bdx, bdy)
+    return bary, depth, face, bdx, bdy
+
+
+def _colors(draw, frags, channels, k):
+    if draw.fragment is None:
+        return np.ones((len(frags), channels))
+    out = draw.fragment(frags)
+    try:
+        c = np.asarray(out, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"`fragment` of draw call {k} must return an array of colors; {exc}") from None
+    if c.shape != (len(frags), channels):
+        raise ValueError(f"`fragment` of draw call {k} must return shape ({len(frags)}, {channels}) "
+                         f"(one color per fragment, {channels} channels); got {c.shape}")
+    return np.ascontiguousarray(c)
+
+
+def shade_draw(k, draw, geometry, lo, id_buf, offsets, antialias, channels, target, filter_is_box=True):
+    """Shade the visible samples of draw call ``k`` (records ``[lo, lo + T)``) into ``target``.
+
+    ``target`` is (H*W, C) pixel colors for one sample and for MSAA with the
+    box filter (accumulated with weight coverage/S), or (H, W, S, C) sample
+    colors for SSAA and for MSAA with another filter.
+    """
+    h, w, s = id_buf.shape
+    hi = lo + geometry.n_records
+    if geometry.n_records == 0:
+        return
+    if antialias == "msaa" and s > 1:
+        counts = np.empty((h, w), np.int64)
+        F.msaa_count_kernel(id_buf, lo, hi, counts)
+        offs = np.zeros(h * w + 1, np.int64)
+        np.cumsum(counts.ravel(), out=offs[1:])
+        m = int(offs[-1])
+        pix = np.empty(m, np.int64)
+        rec = np.empty(m, np.int32)
+        cov = np.empty(m)
+        px = np.empty(m)
+        py = np.empty(m)
+        F.msaa_write_kernel(id_buf, lo, hi, offs, np.ascontiguousarray(offsets[:, 0]),
+                            np.ascontiguousarray(offsets[:, 1]), pix, rec, cov, px, py)
+        cov /= s
+        sample = np.full(m, -1, np.int64)
+    else:
+        flat = id_buf.reshape(-1)
+        idx = np.flatnonzero((flat >= lo) & (flat < hi))
+        rec = (flat[idx] - lo).astype(np.int32)
+        pix, sidx = np.divmod(idx, s)
+        px = (pix % w) + offsets[sidx, 0]
+        py = (pix // w) + offsets[sidx, 1]
+        cov = np.ones(idx.shape[0])
+        sample = sidx
+    if rec.shape[0] == 0:
+        return
+    bary, depth, face, _, _ = _fragment_geometry(geometry, rec, px, py, w, h, False)
+
+    def derivatives():
+        return _fragment_geometry(geometry, rec, px, py, w, h, True)[3:]
+
+    frags = Fragments(x=pix % w, y=pix // w, sample=sample, position=np.stack([px, py], axis=1),
+                      barycentric=bary, depth=depth, triangle_id=face, coverage=cov, draw=k,
+                      faces=geometry.faces, vertex_attributes=draw.attributes, _derivatives=derivatives)
+    colors = _colors(draw, frags, channels, k)
+    if antialias == "msaa" and s > 1:
+        if filter_is_box:
+            F.accumulate_kernel(pix, cov, colors, target)
+        else:
+            F.msaa_sample_colors_kernel(id_buf, lo, hi, offs, rec, colors, target)
+    elif s > 1:
+        target.reshape(h * w * s, channels)[idx] = colors
+    else:
+        target[pix] = colors

@@ -1,0 +1,91 @@
+"""Visibility pass (course: rasterization + z-buffer, or the painter's algorithm).
+
+Binning: every set-up triangle is listed in the bins of the screen tiles its
+sample bounding box touches (count pass, prefix sum, fill pass: exact sizes,
+draw order kept). Tiles are then rasterized in parallel, each into a
+tile-local depth and id buffer.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._numba import num_threads
+from . import _raster_kernels as R
+from ._setup_kernels import SUBPIXEL
+
+__all__ = ["tile_size_for", "visibility_pass", "painter_order"]
+
+
+def tile_size_for(samples):
+    """Default tile edge in pixels: tile-local buffers stay about 32K samples."""
+    return 64 if samples == 1 else 32 if samples <= 4 else 16
+
+
+def _balanced_order(costs, threads):
+    """Tile order that deals tiles (sorted by cost) to equal contiguous blocks like a snake draft,
+    so numba's static split of the parallel loop gives each thread a similar load."""
+    n = costs.shape[0]
+    srt = np.argsort(-costs, kind="stable")
+    p = max(1, min(threads, n))
+    per = -(-n // p)
+    r = np.arange(n)
+    rnd, within = r // p, r % p
+    thread = np.where(rnd % 2 == 0, within, p - 1 - within)
+    slot = thread * per + rnd
+    out = np.full(p * per, -1, np.int64)
+    out[slot] = srt
+    return out[out >= 0]
+
+
+def painter_order(geometry):
+    """Record order for the painter's algorithm: far to near by centroid depth (stable)."""
+    xy = geometry.rec_xy.astype(np.float64) / SUBPIXEL
+    cx = (xy[:, 0] + xy[:, 2] + xy[:, 4]) / 3.0
+    cy = (xy[:, 1] + xy[:, 3] + xy[:, 5]) / 3.0
+    p = geometry.rec_plane
+    key = p[:, 0] * cx + p[:, 1] * cy + p[:, 2]
+    return np.argsort(-key, kind="stable").astype(np.int32)
+
+
+def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, depth_test=True, tile_size=None):
+    """Rasterize one draw call's records into the sample buffers (in place).
+
+    Parameters
+    ----------
+    geometry : Geometry
+    order : ndarray, shape (T,), int32
+        Records in the order they are drawn (``arange`` for the z-buffer).
+    offsets : ndarray, shape (S, 2)
+        Sample offsets (multiples of 1/256).
+    depth_buf : ndarray, shape (H, W, S), float32
+    id_buf : ndarray, shape (H, W, S), int32
+        Receives ``id_base + record`` where a record wins a sample.
+    depth_test : bool
+        Strict ``less`` test (True) or overwrite (painter's algorithm).
+    """
+    h, w, s = depth_buf.shape
+    if order.shape[0] == 0:
+        return
+    ts = tile_size or tile_size_for(s)
+    ntx, nty = -(-w // ts), -(-h // ts)
+    ntiles = ntx * nty
+    sox = np.round(offsets[:, 0] * SUBPIXEL).astype(np.int64)
+    soy = np.round(offsets[:, 1] * SUBPIXEL).astype(np.int64)
+    sfx = np.ascontiguousarray(offsets[:, 0], dtype=np.float64)
+    sfy = np.ascontiguousarray(offsets[:, 1], dtype=np.float64)
+    lims = (int(sox.min()), int(sox.max()), int(soy.min()), int(soy.max()))
+    nchunks = int(max(1, min(4 * num_threads(), order.shape[0] // 4096 + 1)))
+    counts = np.zeros((nchunks, ntiles), np.int64)
+    R.bin_count_kernel(geometry.rec_xy, order, w, h, ts, ntx, *lims, counts)
+    per_tile = counts.sum(axis=0)
+    tile_start = np.zeros(ntiles + 1, np.int64)
+    np.cumsum(per_tile, out=tile_start[1:])
+    # exclusive prefix sum in (tile, chunk) order: chunk c of tile k writes after chunks < c
+    pos = (np.cumsum(counts, axis=0) - counts) + tile_start[:-1][None, :]
+    pos = np.ascontiguousarray(pos)
+    bins = np.empty(int(tile_start[-1]), np.int32)
+    R.bin_fill_kernel(geometry.rec_xy, order, w, h, ts, ntx, *lims, pos, bins)
+    tile_order = _balanced_order(per_tile, num_threads())
+    R.raster_kernel(geometry.rec_xy, geometry.rec_plane, bins, tile_start, tile_order, w, h, ts, ntx,
+                    sox, soy, sfx, sfy, bool(depth_test), int(id_base), depth_buf, id_buf)
