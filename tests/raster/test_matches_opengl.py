@@ -133,6 +133,32 @@ def near_edge_mask(vertices, faces, mvp, width, height, eps, offsets=((0.5, 0.5)
     return mask
 
 
+def exact_depth(vertices, faces, mvp, width, height, owner):
+    """Depth of triangle ``owner[y, x]`` at each pixel center, from its unsnapped projection.
+
+    Over a triangle ``z_ndc`` is an affine function of the screen position, so
+    the depth plane through the three projected vertices is exact. NaN where
+    ``owner < 0`` or the owner has a vertex with ``w <= 0`` (its projection is
+    not a triangle).
+    """
+    clip = np.c_[np.asarray(vertices, float), np.ones(len(vertices))] @ np.asarray(mvp).T
+    w = clip[:, 3]
+    scr = np.c_[(clip[:, 0] / w + 1) * width / 2, (clip[:, 1] / w + 1) * height / 2, (1 - clip[:, 2] / w) / 2]
+    out = np.full(owner.shape, np.nan)
+    yy, xx = np.nonzero(owner >= 0)
+    tri = np.asarray(faces)[owner[yy, xx]]
+    ok = (w[tri] > 0).all(axis=1)
+    yy, xx, p = yy[ok], xx[ok], scr[tri[ok]]
+    cx, cy = xx + 0.5, yy + 0.5
+
+    def edge(a, b):
+        return (p[:, b, 0] - p[:, a, 0]) * (cy - p[:, a, 1]) - (p[:, b, 1] - p[:, a, 1]) * (cx - p[:, a, 0])
+
+    l0, l1, l2 = edge(1, 2), edge(2, 0), edge(0, 1)
+    out[yy, xx] = (l0 * p[:, 0, 2] + l1 * p[:, 1, 2] + l2 * p[:, 2, 2]) / (l0 + l1 + l2)
+    return out
+
+
 # --------------------------------------------------------------------------- scenes
 
 def _mesh_case(mesh, camera, width, height, normals=None):
@@ -271,7 +297,14 @@ def test_depth_matches_opengl(gl, name):
     both = (fb.triangle_id >= 0) & (gl_ids >= 0) & ~near
     assert both.sum() > 100
     err = np.abs(fb.depth.astype(np.float64) - gl_depth)[both]
-    assert err.max() <= DEPTH_TOL, f"max depth difference {err.max():.3g}"
+    if err.max() > DEPTH_TOL:  # say which renderer leaves the exact depth plane
+        exact = exact_depth(case["vertices"], case["faces"], case["camera"].model_view_projection(),
+                            case["width"], case["height"], np.where(fb.triangle_id == gl_ids, gl_ids, -1))
+        known = both & np.isfinite(exact)
+        ours, theirs = (np.abs(b.astype(np.float64) - exact)[known].max() for b in (fb.depth, gl_depth))
+        pytest.fail(f"max depth difference {err.max():.3g} at {(err > DEPTH_TOL).sum()} of {both.sum()} "
+                    f"pixels; against the exact depth of the unsnapped triangle: cgkit {ours:.3g}, "
+                    f"OpenGL {theirs:.3g}")
     # Empty pixels keep the clear depth 1.0 in both.
     empty = (fb.triangle_id < 0) & (gl_ids < 0)
     assert (fb.depth[empty] == 1.0).all() and (gl_depth[empty] == 1.0).all()
