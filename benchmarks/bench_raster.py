@@ -162,9 +162,9 @@ def _status_kib(field):
     return 0
 
 
-def memory_case(*, target, **kwargs):
+def memory_case(*, renderer, **kwargs):
     """Callable: bytes by which one render raises this worker's peak RSS (VmHWM reset first)."""
-    run = globals()[target](**kwargs)
+    run = globals()[renderer](**kwargs)
 
     def measure():
         run()  # warm: lazy allocations of the first render are not the steady cost
@@ -275,10 +275,10 @@ def run_row(cg, gl, table, scene, resolution, samples, repeats):
     differs = np.unpackbits(cov_c ^ cov_g)[: w * h].mean()
     cg.drop("render")
     gl.drop("render")
-    cg.prepare("memory", "benchmarks.bench_raster:memory_case", target="cgkit_case", **kw)
+    cg.prepare("memory", "benchmarks.bench_raster:memory_case", renderer="cgkit_case", **kw)
     mem_c = cg.call("memory")
     cg.drop("memory")
-    gl.prepare("memory", "benchmarks.bench_raster:memory_case", target="gl_case", **kw)
+    gl.prepare("memory", "benchmarks.bench_raster:memory_case", renderer="gl_case", **kw)
     mem_g = gl.call("memory")
     gl.drop("memory")
     n_faces = len(build_scene(scene)[1])
