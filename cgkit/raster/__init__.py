@@ -13,14 +13,14 @@ Entry points: :func:`render` (several :class:`DrawCall` into one
 from .framebuffer import Framebuffer, top_row_first
 from .fragments import Fragments
 from .samples import PATTERNS, sample_pattern
-from .resolve import FILTERS, resolve
+from .reconstruct import FILTERS, resolve
 from .setup import Geometry, triangle_setup
-from .visibility import visibility_pass
-from .render import DrawCall, rasterize, render
+from .visibility import coverage_counts, visibility_pass
+from .pipeline import DrawCall, rasterize, render
 from .mesh_render import MODES, render_mesh, vertex_normals
 
 __all__ = [
     "Framebuffer", "top_row_first", "Fragments", "PATTERNS", "sample_pattern", "FILTERS", "resolve",
-    "Geometry", "triangle_setup", "visibility_pass", "DrawCall", "rasterize", "render",
+    "Geometry", "triangle_setup", "visibility_pass", "coverage_counts", "DrawCall", "rasterize", "render",
     "MODES", "render_mesh", "vertex_normals",
 ]

@@ -194,30 +194,77 @@ def interpolate_kernel(values, faces, face, bary, out):
 
 
 @pjit
-def resolve_ids_kernel(id_buf, depth_buf, rec_face, rec_draw, sample_face, sample_draw,
+def resolve_ids_kernel(id_buf, depth_buf, rec_face, bases, sample_face, sample_draw,
                        face_out, draw_out, depth_out):
-    """Map record ids to (draw, face) ids; per pixel the minimum-depth sample wins
-    (ties: lowest sample index) for ``face_out``/``draw_out``/``depth_out``."""
+    """Map record ids to (draw, face) ids (draw k owns ids ``[bases[k], bases[k+1])``);
+    per pixel the minimum-depth sample (ties: lowest sample index) gives
+    ``face_out``, ``draw_out`` and ``depth_out``. ``sample_face`` and
+    ``sample_draw`` may be (0, 0, 0) arrays (not wanted)."""
     h, w, ns = id_buf.shape
+    nd = bases.shape[0] - 1
+    per_sample = sample_face.shape[0] > 0
     for y in prange(h):
         for x in range(w):
             best = 0
             bd = depth_buf[y, x, 0]
-            for s in range(ns):
-                t = id_buf[y, x, s]
+            for s in range(1, ns):
                 d = depth_buf[y, x, s]
-                if t >= 0:
-                    sample_face[y, x, s] = rec_face[t]
-                    sample_draw[y, x, s] = rec_draw[t]
-                else:
-                    sample_face[y, x, s] = -1
-                    sample_draw[y, x, s] = -1
                 if d < bd:
                     bd = d
                     best = s
             depth_out[y, x] = bd
-            face_out[y, x] = sample_face[y, x, best]
-            draw_out[y, x] = sample_draw[y, x, best]
+            for s in range(ns):
+                if s != best and not per_sample:
+                    continue
+                t = id_buf[y, x, s]
+                fc = -1
+                dr = -1
+                if t >= 0:
+                    fc = rec_face[t]
+                    dr = 0
+                    while dr + 1 < nd and t >= bases[dr + 1]:
+                        dr += 1
+                if per_sample:
+                    sample_face[y, x, s] = fc
+                    sample_draw[y, x, s] = dr
+                if s == best:
+                    face_out[y, x] = fc
+                    draw_out[y, x] = dr
+
+
+@pjit
+def pixel_count_kernel(id_buf, lo, hi, counts):
+    """``counts[y]``: samples of row y whose record lies in ``[lo, hi)``."""
+    h, w, ns = id_buf.shape
+    for y in prange(h):
+        c = 0
+        for x in range(w):
+            for s in range(ns):
+                t = id_buf[y, x, s]
+                if t >= lo and t < hi:
+                    c += 1
+        counts[y] = c
+
+
+@pjit
+def pixel_write_kernel(id_buf, lo, hi, offsets, sfx, sfy, frag_idx, frag_x, frag_y, frag_s, frag_rec,
+                       frag_px, frag_py):
+    """One fragment per sample whose record lies in ``[lo, hi)``, in (y, x, s) order."""
+    h, w, ns = id_buf.shape
+    for y in prange(h):
+        m = offsets[y]
+        for x in range(w):
+            for s in range(ns):
+                t = id_buf[y, x, s]
+                if t >= lo and t < hi:
+                    frag_idx[m] = (y * w + x) * ns + s
+                    frag_x[m] = x
+                    frag_y[m] = y
+                    frag_s[m] = s
+                    frag_rec[m] = t - lo
+                    frag_px[m] = x + sfx[s]
+                    frag_py[m] = y + sfy[s]
+                    m += 1
 
 
 @jit

@@ -44,8 +44,8 @@ def _pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax):
 
 
 @pjit
-def bin_count_kernel(rec_xy, order, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts):
-    """``counts[c, tile]``: how many triangles of chunk ``c`` touch each tile."""
+def bin_count_kernel(rec_face, rec_xy, order, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts):
+    """``counts[c, tile]``: how many triangles of chunk ``c`` touch each tile (empty slots skipped)."""
     nchunks = counts.shape[0]
     n = order.shape[0]
     for c in prange(nchunks):
@@ -53,6 +53,8 @@ def bin_count_kernel(rec_xy, order, width, height, ts, ntx, oxmin, oxmax, oymin,
         hi = (c + 1) * n // nchunks
         for i in range(lo, hi):
             t = order[i]
+            if rec_face[t] < 0:
+                continue
             px0, px1, py0, py1 = _pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
             if px0 > px1 or py0 > py1:
                 continue
@@ -62,7 +64,7 @@ def bin_count_kernel(rec_xy, order, width, height, ts, ntx, oxmin, oxmax, oymin,
 
 
 @pjit
-def bin_fill_kernel(rec_xy, order, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins):
+def bin_fill_kernel(rec_face, rec_xy, order, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins):
     """Write triangle indices into ``bins`` at the positions ``pos[c, tile]`` (advanced in place)."""
     nchunks = pos.shape[0]
     n = order.shape[0]
@@ -71,6 +73,8 @@ def bin_fill_kernel(rec_xy, order, width, height, ts, ntx, oxmin, oxmax, oymin, 
         hi = (c + 1) * n // nchunks
         for i in range(lo, hi):
             t = order[i]
+            if rec_face[t] < 0:
+                continue
             px0, px1, py0, py1 = _pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
             if px0 > px1 or py0 > py1:
                 continue
@@ -93,16 +97,17 @@ def _owned(a, b):
 
 @pjit
 def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height, ts, ntx,
-                  sox, soy, sfx, sfy, depth_test, id_base, depth_buf, id_buf):
+                  sox, soy, sfx, sfy, mode, id_base, depth_buf, id_buf):
     """Visibility pass: per tile, rasterize its bin into a tile-local z-buffer.
 
     ``depth_buf`` (H, W, S) float32 and ``id_buf`` (H, W, S) int32 hold the
     current framebuffer state (earlier draw calls) and receive the result.
     A sample is covered when all three edge functions, biased by -1 on edges
-    the top-left rule does not own, are >= 0 (integers, exact). With
-    ``depth_test`` a covered sample is written when its depth is strictly
+    the top-left rule does not own, are >= 0 (integers, exact). ``mode``
+    0 (z-buffer): a covered sample is written when its depth is strictly
     less than the stored one (so equal depths keep the earlier triangle);
-    without it (painter's algorithm) it is always written.
+    1 (painter's algorithm): always written; 2 (hit counting, for tests):
+    ``id_buf`` counts the triangles covering each sample, depth untouched.
     """
     ns = sox.shape[0]
     ntiles = tile_order.shape[0]
@@ -181,9 +186,12 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                         e1 = r1 + e1s[s]
                         e2 = r2 + e2s[s]
                         if (e0 | e1 | e2) >= 0:
-                            d = np.float32(pa * (px + sfx[s]) + pb * (py + sfy[s]) + pc)
                             q = (row + px) * ns + s
-                            if d < zb[q] or not depth_test:
+                            if mode == 2:
+                                ib[q] += 1
+                                continue
+                            d = np.float32(pa * (px + sfx[s]) + pb * (py + sfy[s]) + pc)
+                            if d < zb[q] or mode == 1:
                                 zb[q] = d
                                 ib[q] = tid
                     r0 += step0

@@ -4,7 +4,9 @@ clipping, perspective divide, viewport, fixed-point snapping, culling.
 Private: no validation here. Every kernel takes contiguous arrays and writes
 into preallocated outputs. The public entry is :mod:`cgkit.raster.setup`.
 
-Record layout (one record per rasterizable (sub-)triangle, in face order):
+Record layout: slot ``f < F`` belongs to face ``f``; the pieces of clipped
+faces follow in slots ``F ...`` (face order); ``rec_face[t] = -1`` marks an
+empty slot (rejected, culled, zero area, or a clipped face):
 
 * ``rec_face[t]``  index of the original face;
 * ``rec_map[t]``   ``-1``: the record's vertices are the face's (0, 1, 2);
@@ -243,67 +245,82 @@ def _clip_face(f, faces, clip, planes, width, height, cull, gx, gy, write, t0, k
     return count
 
 
-@jit
-def _face(f, faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy, write, t0, k0,
-          rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map):
-    """Records of face ``f``: returns (count, clipped)."""
-    i0 = faces[f, 0]
-    i1 = faces[f, 1]
-    i2 = faces[f, 2]
-    c0 = vcode[i0]
-    c1 = vcode[i1]
-    c2 = vcode[i2]
-    if (c0 & c1 & c2 & REJECT_MASK) != 0:
-        return 0, False
-    planes = (c0 | c1 | c2) & clipmask
-    if planes != 0:
-        n = _clip_face(f, faces, clip, planes, width, height, cull, gx, gy, write, t0, k0,
-                       rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map)
-        return n, True
-    x0 = np.int64(vfix[i0, 0])
-    y0 = np.int64(vfix[i0, 1])
-    x1 = np.int64(vfix[i1, 0])
-    y1 = np.int64(vfix[i1, 1])
-    x2 = np.int64(vfix[i2, 0])
-    y2 = np.int64(vfix[i2, 1])
-    d0 = vscr[i0, 2]
-    d1 = vscr[i1, 2]
-    d2 = vscr[i2, 2]
-    r = _triangle_setup(x0, y0, x1, y1, x2, y2, d0, d1, d2, width, height, cull)
-    if r == 0:
-        return 0, False
-    if write:
-        if r == 1:
-            _write_record(t0, f, -1, x0, y0, x1, y1, x2, y2, d0, d1, d2,
-                          rec_face, rec_map, rec_xy, rec_plane)
+@pjit
+def classify_kernel(faces, vcode, clipmask, need_clip):
+    """``need_clip[f] = 1`` for faces not trivially rejected that need clipping."""
+    for f in prange(faces.shape[0]):
+        c0 = vcode[faces[f, 0]]
+        c1 = vcode[faces[f, 1]]
+        c2 = vcode[faces[f, 2]]
+        if (c0 & c1 & c2 & REJECT_MASK) == 0 and ((c0 | c1 | c2) & clipmask) != 0:
+            need_clip[f] = 1
         else:
-            _write_record(t0, f, -2, x0, y0, x2, y2, x1, y1, d0, d2, d1,
-                          rec_face, rec_map, rec_xy, rec_plane)
-    return 1, False
+            need_clip[f] = 0
 
 
 @pjit
-def face_count_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy,
-                      n_rec, n_side):
-    """Count pass: records per face (``n_rec``) and clipped records (``n_side``)."""
+def clip_count_kernel(clip_faces, faces, clip, vcode, width, height, cull, clipmask, gx, gy, counts):
+    """Count pass over the faces that need clipping: pieces per face."""
     dummy_i = np.empty(0, np.int32)
     dummy_xy = np.empty((0, 6), np.int32)
     dummy_p = np.empty((0, 3))
     dummy_c = np.empty((0, 3, 4))
     dummy_m = np.empty((0, 3, 3))
-    for f in prange(faces.shape[0]):
-        n, clipped = _face(f, faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy,
-                           False, 0, 0, dummy_i, dummy_i, dummy_xy, dummy_p, dummy_c, dummy_m)
-        n_rec[f] = n
-        n_side[f] = n if clipped else 0
+    for i in prange(clip_faces.shape[0]):
+        f = clip_faces[i]
+        planes = (vcode[faces[f, 0]] | vcode[faces[f, 1]] | vcode[faces[f, 2]]) & clipmask
+        counts[i] = _clip_face(f, faces, clip, planes, width, height, cull, gx, gy, False, 0, 0,
+                               dummy_i, dummy_i, dummy_xy, dummy_p, dummy_c, dummy_m)
 
 
 @pjit
-def face_write_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy,
-                      n_rec, rec_off, side_off, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map):
-    """Write pass: each face writes its records at ``rec_off[f]`` (and ``side_off[f]``)."""
-    for f in prange(faces.shape[0]):
-        if n_rec[f] == 0:
+def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy, clip_faces, piece_off,
+                rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map):
+    """One pass over all faces: face ``f`` writes record slot ``f`` (``rec_face[f] = -1``
+    when it is rejected, culled, of zero area or clipped); the pieces of clipped
+    face ``clip_faces[i]`` go to slots ``F + piece_off[i] ...`` and side entries
+    ``piece_off[i] ...``."""
+    nf = faces.shape[0]
+    for f in prange(nf):
+        i0 = faces[f, 0]
+        i1 = faces[f, 1]
+        i2 = faces[f, 2]
+        c0 = vcode[i0]
+        c1 = vcode[i1]
+        c2 = vcode[i2]
+        rec_face[f] = -1
+        if (c0 & c1 & c2 & REJECT_MASK) != 0:
             continue
-        _face(f, faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy,
-              True, rec_off[f], side_off[f], rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map)
+        planes = (c0 | c1 | c2) & clipmask
+        if planes != 0:
+            i = np.searchsorted(clip_faces, f)
+            k = piece_off[i]
+            _clip_face(f, faces, clip, planes, width, height, cull, gx, gy, True, nf + k, k,
+                       rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map)
+            continue
+        x0 = np.int64(vfix[i0, 0])
+        y0 = np.int64(vfix[i0, 1])
+        x1 = np.int64(vfix[i1, 0])
+        y1 = np.int64(vfix[i1, 1])
+        x2 = np.int64(vfix[i2, 0])
+        y2 = np.int64(vfix[i2, 1])
+        d0 = vscr[i0, 2]
+        d1 = vscr[i1, 2]
+        d2 = vscr[i2, 2]
+        r = _triangle_setup(x0, y0, x1, y1, x2, y2, d0, d1, d2, width, height, cull)
+        if r == 1:
+            _write_record(f, f, -1, x0, y0, x1, y1, x2, y2, d0, d1, d2, rec_face, rec_map, rec_xy, rec_plane)
+        elif r == 2:
+            _write_record(f, f, -2, x0, y0, x2, y2, x1, y1, d0, d2, d1, rec_face, rec_map, rec_xy, rec_plane)
+
+
+@pjit
+def transform_kernel(vertices, m, out):
+    """``out[i] = m @ [v_i, 1]`` for (N, 3) ``vertices``, ``m @ v_i`` for (N, 4)."""
+    k = vertices.shape[1]
+    for i in prange(vertices.shape[0]):
+        for r in range(4):
+            acc = m[r, 3] if k == 3 else 0.0
+            for c in range(k):
+                acc += m[r, c] * vertices[i, c]
+            out[i, r] = acc

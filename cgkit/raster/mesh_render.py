@@ -7,7 +7,7 @@ import numpy as np
 from .._validate import as_faces, as_points, check_choice
 from ..transform import Camera
 from . import _mesh_kernels as M
-from .render import DrawCall, render
+from .pipeline import DrawCall, render
 
 __all__ = ["MODES", "render_mesh", "vertex_normals"]
 

@@ -33,6 +33,9 @@ class Geometry:
     rec_plane : (T, 3) float64
     side_clip : (K, 3, 4) float64
     side_map : (K, 3, 3) float64
+    order : (T,) int32
+        Records in draw order (face order; pieces of a clipped face in place
+        of the face). Slots with ``rec_face == -1`` are empty and skipped.
     """
 
     faces: np.ndarray
@@ -43,6 +46,7 @@ class Geometry:
     rec_plane: np.ndarray
     side_clip: np.ndarray
     side_map: np.ndarray
+    order: np.ndarray
 
     @property
     def n_records(self) -> int:
@@ -93,16 +97,18 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
         K.vertex_kernel(clip, width, height, gx, gy, vscr, vfix, vcode)
     clipmask = K.NEAR | K.EPSW | K.GUARD_MASK | (K.FAR if clip_far else 0)
     nf = faces.shape[0]
-    n_rec = np.empty(nf, np.int32)
-    n_side = np.empty(nf, np.int32)
+    cull = bool(cull_backfaces)
+    need = np.empty(nf, np.uint8)
     if nf:
-        K.face_count_kernel(faces, clip, vscr, vfix, vcode, width, height, bool(cull_backfaces), clipmask,
-                            gx, gy, n_rec, n_side)
-    rec_off = np.zeros(nf + 1, np.int64)
-    np.cumsum(n_rec, out=rec_off[1:])
-    side_off = np.zeros(nf + 1, np.int64)
-    np.cumsum(n_side, out=side_off[1:])
-    t, k = int(rec_off[-1]), int(side_off[-1])
+        K.classify_kernel(faces, vcode, clipmask, need)
+    clip_faces = np.flatnonzero(need).astype(np.int64)
+    counts = np.empty(clip_faces.shape[0], np.int64)
+    if clip_faces.shape[0]:
+        K.clip_count_kernel(clip_faces, faces, clip, vcode, width, height, cull, clipmask, gx, gy, counts)
+    piece_off = np.zeros(clip_faces.shape[0] + 1, np.int64)
+    np.cumsum(counts, out=piece_off[1:])
+    k = int(piece_off[-1])
+    t = nf + k
     if t >= 2**31 - 1:
         raise ValueError(f"`faces`: too many triangles after clipping ({t}); at most 2**31 - 2 per draw call")
     rec_face = np.empty(t, np.int32)
@@ -111,8 +117,13 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
     rec_plane = np.empty((t, 3))
     side_clip = np.empty((k, 3, 4))
     side_map = np.empty((k, 3, 3))
-    if t:
-        K.face_write_kernel(faces, clip, vscr, vfix, vcode, width, height, bool(cull_backfaces), clipmask,
-                            gx, gy, n_rec, rec_off, side_off, rec_face, rec_map, rec_xy, rec_plane,
-                            side_clip, side_map)
-    return Geometry(faces, vscr, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map)
+    if nf:
+        K.face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy, clip_faces,
+                      piece_off, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map)
+    # draw order: each clipped face's pieces right after its (empty) slot
+    if k:
+        order = np.insert(np.arange(nf, dtype=np.int32), np.repeat(clip_faces + 1, counts),
+                          np.arange(nf, t, dtype=np.int32))
+    else:
+        order = np.arange(nf, dtype=np.int32)
+    return Geometry(faces, vscr, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map, order)

@@ -65,15 +65,25 @@ def shade_draw(k, draw, geometry, lo, id_buf, offsets, antialias, channels, targ
                             np.ascontiguousarray(offsets[:, 1]), pix, rec, cov, px, py)
         cov /= s
         sample = np.full(m, -1, np.int64)
+        fx = pix % w
+        fy = pix // w
     else:
-        flat = id_buf.reshape(-1)
-        idx = np.flatnonzero((flat >= lo) & (flat < hi))
-        rec = (flat[idx] - lo).astype(np.int32)
-        pix, sidx = np.divmod(idx, s)
-        px = (pix % w) + offsets[sidx, 0]
-        py = (pix // w) + offsets[sidx, 1]
-        cov = np.ones(idx.shape[0])
-        sample = sidx
+        counts = np.empty(h, np.int64)
+        F.pixel_count_kernel(id_buf, lo, hi, counts)
+        offs = np.zeros(h + 1, np.int64)
+        np.cumsum(counts, out=offs[1:])
+        m = int(offs[-1])
+        idx = np.empty(m, np.int64)
+        fx = np.empty(m, np.int64)
+        fy = np.empty(m, np.int64)
+        sample = np.empty(m, np.int64)
+        rec = np.empty(m, np.int32)
+        px = np.empty(m)
+        py = np.empty(m)
+        F.pixel_write_kernel(id_buf, lo, hi, offs, np.ascontiguousarray(offsets[:, 0]),
+                             np.ascontiguousarray(offsets[:, 1]), idx, fx, fy, sample, rec, px, py)
+        cov = np.ones(m)
+        pix = idx // s if s > 1 else idx
     if rec.shape[0] == 0:
         return
     bary, depth, face, _, _ = _fragment_geometry(geometry, rec, px, py, w, h, False)
@@ -81,7 +91,7 @@ def shade_draw(k, draw, geometry, lo, id_buf, offsets, antialias, channels, targ
     def derivatives():
         return _fragment_geometry(geometry, rec, px, py, w, h, True)[3:]
 
-    frags = Fragments(x=pix % w, y=pix // w, sample=sample, position=np.stack([px, py], axis=1),
+    frags = Fragments(x=fx, y=fy, sample=sample, position=np.stack([px, py], axis=1),
                       barycentric=bary, depth=depth, triangle_id=face, coverage=cov, draw=k,
                       faces=geometry.faces, vertex_attributes=draw.attributes, _derivatives=derivatives)
     colors = _colors(draw, frags, channels, k)
@@ -91,6 +101,6 @@ def shade_draw(k, draw, geometry, lo, id_buf, offsets, antialias, channels, targ
         else:
             F.msaa_sample_colors_kernel(id_buf, lo, hi, offs, rec, colors, target)
     elif s > 1:
-        target.reshape(h * w * s, channels)[idx] = colors
+        F.scatter_rows_kernel(idx, colors, target.reshape(h * w * s, channels))
     else:
-        target[pix] = colors
+        F.scatter_rows_kernel(idx, colors, target)

@@ -14,7 +14,9 @@ from .._numba import num_threads
 from . import _raster_kernels as R
 from ._setup_kernels import SUBPIXEL
 
-__all__ = ["tile_size_for", "visibility_pass", "painter_order"]
+__all__ = ["tile_size_for", "visibility_pass", "painter_order", "coverage_counts"]
+
+_MODES = {"zbuffer": 0, "painter": 1, "count": 2}
 
 
 def tile_size_for(samples):
@@ -39,30 +41,34 @@ def _balanced_order(costs, threads):
 
 
 def painter_order(geometry):
-    """Record order for the painter's algorithm: far to near by centroid depth (stable)."""
-    xy = geometry.rec_xy.astype(np.float64) / SUBPIXEL
+    """Record order for the painter's algorithm: far to near by centroid depth
+    (stable, so equal keys keep draw order); empty slots left out."""
+    valid = geometry.order[geometry.rec_face[geometry.order] >= 0]
+    xy = geometry.rec_xy[valid].astype(np.float64) / SUBPIXEL
     cx = (xy[:, 0] + xy[:, 2] + xy[:, 4]) / 3.0
     cy = (xy[:, 1] + xy[:, 3] + xy[:, 5]) / 3.0
-    p = geometry.rec_plane
+    p = geometry.rec_plane[valid]
     key = p[:, 0] * cx + p[:, 1] * cy + p[:, 2]
-    return np.argsort(-key, kind="stable").astype(np.int32)
+    return valid[np.argsort(-key, kind="stable")].astype(np.int32)
 
 
-def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, depth_test=True, tile_size=None):
+def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mode="zbuffer", tile_size=None):
     """Rasterize one draw call's records into the sample buffers (in place).
 
     Parameters
     ----------
     geometry : Geometry
     order : ndarray, shape (T,), int32
-        Records in the order they are drawn (``arange`` for the z-buffer).
+        Records in the order they are drawn (``geometry.order`` for the z-buffer).
     offsets : ndarray, shape (S, 2)
         Sample offsets (multiples of 1/256).
     depth_buf : ndarray, shape (H, W, S), float32
     id_buf : ndarray, shape (H, W, S), int32
         Receives ``id_base + record`` where a record wins a sample.
-    depth_test : bool
-        Strict ``less`` test (True) or overwrite (painter's algorithm).
+    mode : {'zbuffer', 'painter', 'count'}
+        Strict ``less`` depth test; overwrite (painter's algorithm); or count
+        in ``id_buf`` the triangles covering each sample (no depth test: the
+        fill rule's one-owner property made visible).
     """
     h, w, s = depth_buf.shape
     if order.shape[0] == 0:
@@ -77,7 +83,7 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, dep
     lims = (int(sox.min()), int(sox.max()), int(soy.min()), int(soy.max()))
     nchunks = int(max(1, min(4 * num_threads(), order.shape[0] // 4096 + 1)))
     counts = np.zeros((nchunks, ntiles), np.int64)
-    R.bin_count_kernel(geometry.rec_xy, order, w, h, ts, ntx, *lims, counts)
+    R.bin_count_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, ts, ntx, *lims, counts)
     per_tile = counts.sum(axis=0)
     tile_start = np.zeros(ntiles + 1, np.int64)
     np.cumsum(per_tile, out=tile_start[1:])
@@ -85,7 +91,22 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, dep
     pos = (np.cumsum(counts, axis=0) - counts) + tile_start[:-1][None, :]
     pos = np.ascontiguousarray(pos)
     bins = np.empty(int(tile_start[-1]), np.int32)
-    R.bin_fill_kernel(geometry.rec_xy, order, w, h, ts, ntx, *lims, pos, bins)
+    R.bin_fill_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, ts, ntx, *lims, pos, bins)
     tile_order = _balanced_order(per_tile, num_threads())
     R.raster_kernel(geometry.rec_xy, geometry.rec_plane, bins, tile_start, tile_order, w, h, ts, ntx,
-                    sox, soy, sfx, sfy, bool(depth_test), int(id_base), depth_buf, id_buf)
+                    sox, soy, sfx, sfy, _MODES[mode], int(id_base), depth_buf, id_buf)
+
+
+def coverage_counts(geometry, offsets, width, height, *, tile_size=None):
+    """(H, W, S) int32: how many of the geometry's triangles cover each sample.
+
+    Uses the very kernel of the visibility pass without the depth test; with
+    the top-left rule a closed surface covers each sample inside its
+    silhouette exactly twice (once with back faces culled), a planar
+    partition exactly once.
+    """
+    s = offsets.shape[0]
+    depth_buf = np.ones((height, width, s), np.float32)
+    counts = np.zeros((height, width, s), np.int32)
+    visibility_pass(geometry, geometry.order, offsets, depth_buf, counts, 0, mode="count", tile_size=tile_size)
+    return counts

@@ -23,12 +23,13 @@ import numpy as np
 
 from .._validate import as_faces, as_matrix, as_points, as_positive_int, check_choice, check_finite
 from .framebuffer import Framebuffer
-from .resolve import resolve
+from .reconstruct import resolve
 from .samples import sample_pattern
 from .setup import MAX_RESOLUTION, triangle_setup
 from .shading import shade_draw
 from .visibility import painter_order, visibility_pass
 from . import _fragment_kernels as F
+from ._setup_kernels import transform_kernel
 
 __all__ = ["DrawCall", "render", "rasterize"]
 
@@ -101,10 +102,10 @@ class DrawCall:
     def clip_positions(self) -> np.ndarray:
         """(N, 4) clip-space positions ``[v, 1] @ transform.T``."""
         v = self.vertices
-        if v.shape[1] == 3:
-            v = np.concatenate([v, np.ones((v.shape[0], 1))], axis=1)
-        clip = v if self.transform is None else v @ self.transform.T
-        clip = np.ascontiguousarray(clip, dtype=np.float64)
+        m = np.eye(4) if self.transform is None else self.transform
+        clip = np.empty((v.shape[0], 4))
+        if v.shape[0]:
+            transform_kernel(v, np.ascontiguousarray(m), clip)
         if clip.size and not np.isfinite(clip).all():
             check_finite("vertices (after `transform`)", clip)
         return clip
@@ -222,46 +223,52 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
                            clip_far=bool(clip_far))
         if base + g.n_records >= 2**31 - 1:
             raise ValueError("`draws`: more than 2**31 - 2 triangles in total after clipping")
-        order = painter_order(g) if visibility == "painter" else np.arange(g.n_records, dtype=np.int32)
-        visibility_pass(g, order, offsets, depth_buf, id_buf, base, depth_test=visibility == "zbuffer",
+        order = painter_order(g) if visibility == "painter" else g.order
+        visibility_pass(g, order, offsets, depth_buf, id_buf, base, mode=visibility,
                         tile_size=tile_size)
         geoms.append(g)
         bases.append(base)
         base += g.n_records
 
     # ids: record -> (draw, face); per pixel the nearest sample
-    rec_face = np.concatenate([g.rec_face for g in geoms] + [np.empty(0, np.int32)]).astype(np.int64)
-    rec_draw = np.concatenate([np.full(g.n_records, k, np.int64) for k, g in enumerate(geoms)]
-                              + [np.empty(0, np.int64)])
-    sample_face = np.empty((h, w, s), np.int64)
-    sample_draw = np.empty((h, w, s), np.int64)
+    if len(geoms) == 1:
+        rec_face = geoms[0].rec_face
+    else:
+        rec_face = np.concatenate([g.rec_face for g in geoms] + [np.empty(0, np.int32)])
+    bases_arr = np.array(bases + [base], np.int64)
+    one = s == 1
+    shape = (0, 0, 0) if one else (h, w, s)
+    sample_face = np.empty(shape, np.int64)
+    sample_draw = np.empty(shape, np.int64)
     tri = np.empty((h, w), np.int64)
     drw = np.empty((h, w), np.int64)
     depth = np.empty((h, w), np.float32)
-    F.resolve_ids_kernel(id_buf, depth_buf, rec_face, rec_draw, sample_face, sample_draw, tri, drw, depth)
+    F.resolve_ids_kernel(id_buf, depth_buf, rec_face, bases_arr, sample_face, sample_draw, tri, drw, depth)
 
     # deferred shading, one fragment call per draw call
     sample_color = None
+    clear32 = clear.astype(np.float32)
     if mode == "none":
-        target = np.empty((h * w, ch))
-        target[:] = clear
+        target = np.empty((h * w, ch), np.float32)
+        target[:] = clear32
     elif mode == "msaa" and box:
-        target = np.zeros((h * w, ch))
+        target = np.zeros((h * w, ch), np.float32)
     else:
-        target = np.empty((h, w, s, ch))
-        target[:] = clear
+        target = np.empty((h, w, s, ch), np.float32)
+        target[:] = clear32
     for k, (d, g) in enumerate(zip(draws, geoms)):
         shade_draw(k, d, g, bases[k], id_buf, offsets, mode, ch, target, filter_is_box=box)
 
     if mode == "none":
         color = target.reshape(h, w, ch)
     elif mode == "msaa" and box:
-        uncovered = (id_buf < 0).sum(axis=2) / s
-        color = target.reshape(h, w, ch) + uncovered[..., None] * clear
+        color = target.reshape(h, w, ch)
+        if np.any(clear != 0):
+            uncovered = (id_buf < 0).sum(axis=2, dtype=np.float32) / s
+            color += uncovered[..., None] * clear32
     else:
-        sample_color = target.astype(np.float32)
+        sample_color = target
         color = resolve(target, offsets, filter, filter_radius)
-    one = s == 1
     return Framebuffer(
         color=np.ascontiguousarray(color, dtype=np.float32), depth=depth, triangle_id=tri, draw_id=drw,
         sample_offsets=offsets, antialias=mode,
