@@ -17,7 +17,7 @@ empty slot (rejected, culled, zero area, or a clipped face):
 * ``rec_xy[t]``    the snapped vertices ``X0, Y0, X1, Y1, X2, Y2`` in
   1/256 pixel units, counter-clockwise in screen space (y up);
 * ``rec_plane[t]`` the screen-linear depth plane ``depth = a x + b y + c``
-  through the snapped vertices (x, y in pixels).
+  through the unsnapped vertices (x, y in pixels).
 """
 
 from __future__ import annotations
@@ -137,8 +137,14 @@ def _triangle_setup(x0, y0, x1, y1, x2, y2, d0, d1, d2, width, height, cull):
 
 
 @jit
-def _write_record(t, face, mapcode, x0, y0, x1, y1, x2, y2, d0, d1, d2,
+def _write_record(t, face, mapcode, x0, y0, x1, y1, x2, y2, d0, d1, d2, fx0, fy0, fx1, fy1, fx2, fy2,
                   rec_face, rec_map, rec_xy, rec_plane):
+    """Write record ``t``: snapped vertices and the depth plane.
+
+    The plane goes through the unsnapped screen positions ``(fx_i, fy_i)``
+    (exact depth, as attribute setup in hardware), falling back to the
+    snapped ones when the unsnapped triangle is degenerate.
+    """
     rec_face[t] = face
     rec_map[t] = mapcode
     rec_xy[t, 0] = x0
@@ -147,14 +153,21 @@ def _write_record(t, face, mapcode, x0, y0, x1, y1, x2, y2, d0, d1, d2,
     rec_xy[t, 3] = y1
     rec_xy[t, 4] = x2
     rec_xy[t, 5] = y2
-    s = 1.0 / SUBPIXEL
-    fx0 = x0 * s
-    fy0 = y0 * s
-    ex1 = (x1 - x0) * s
-    ey1 = (y1 - y0) * s
-    ex2 = (x2 - x0) * s
-    ey2 = (y2 - y0) * s
+    ex1 = fx1 - fx0
+    ey1 = fy1 - fy0
+    ex2 = fx2 - fx0
+    ey2 = fy2 - fy0
     area = ex1 * ey2 - ex2 * ey1
+    snapped_area = ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)) / (SUBPIXEL * SUBPIXEL)
+    if not (area * snapped_area > 0.0 and abs(area) > 1e-3 * abs(snapped_area)):
+        s = 1.0 / SUBPIXEL
+        fx0 = x0 * s
+        fy0 = y0 * s
+        ex1 = (x1 - x0) * s
+        ey1 = (y1 - y0) * s
+        ex2 = (x2 - x0) * s
+        ey2 = (y2 - y0) * s
+        area = ex1 * ey2 - ex2 * ey1
     a = ((d1 - d0) * ey2 - (d2 - d0) * ey1) / area
     b = (ex1 * (d2 - d0) - ex2 * (d1 - d0)) / area
     rec_plane[t, 0] = a
@@ -214,11 +227,15 @@ def _clip_face(f, faces, clip, planes, width, height, cull, gx, gy, write, t0, k
     hh = 0.5 * height
     xs = np.empty(MAX_POLY, np.int64)
     ys = np.empty(MAX_POLY, np.int64)
+    fxs = np.empty(MAX_POLY)
+    fys = np.empty(MAX_POLY)
     ds = np.empty(MAX_POLY)
     for i in range(n):
         iw = 1.0 / pa[i, 3]
-        xs[i] = np.int64(np.floor((pa[i, 0] * iw + 1.0) * hw * SUBPIXEL + 0.5))
-        ys[i] = np.int64(np.floor((pa[i, 1] * iw + 1.0) * hh * SUBPIXEL + 0.5))
+        fxs[i] = (pa[i, 0] * iw + 1.0) * hw
+        fys[i] = (pa[i, 1] * iw + 1.0) * hh
+        xs[i] = np.int64(np.floor(fxs[i] * SUBPIXEL + 0.5))
+        ys[i] = np.int64(np.floor(fys[i] * SUBPIXEL + 0.5))
         ds[i] = 0.5 - 0.5 * pa[i, 2] * iw
     for i in range(1, n - 1):
         a, b, c = 0, i, i + 1
@@ -232,7 +249,7 @@ def _clip_face(f, faces, clip, planes, width, height, cull, gx, gy, write, t0, k
             t = t0 + count
             k = k0 + count
             _write_record(t, f, k, xs[a], ys[a], xs[b], ys[b], xs[c], ys[c], ds[a], ds[b], ds[c],
-                          rec_face, rec_map, rec_xy, rec_plane)
+                          fxs[a], fys[a], fxs[b], fys[b], fxs[c], fys[c], rec_face, rec_map, rec_xy, rec_plane)
             for j in range(4):
                 side_clip[k, 0, j] = pa[a, j]
                 side_clip[k, 1, j] = pa[b, j]
@@ -309,9 +326,11 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
         d2 = vscr[i2, 2]
         r = _triangle_setup(x0, y0, x1, y1, x2, y2, d0, d1, d2, width, height, cull)
         if r == 1:
-            _write_record(f, f, -1, x0, y0, x1, y1, x2, y2, d0, d1, d2, rec_face, rec_map, rec_xy, rec_plane)
+            _write_record(f, f, -1, x0, y0, x1, y1, x2, y2, d0, d1, d2, vscr[i0, 0], vscr[i0, 1],
+                          vscr[i1, 0], vscr[i1, 1], vscr[i2, 0], vscr[i2, 1], rec_face, rec_map, rec_xy, rec_plane)
         elif r == 2:
-            _write_record(f, f, -2, x0, y0, x2, y2, x1, y1, d0, d2, d1, rec_face, rec_map, rec_xy, rec_plane)
+            _write_record(f, f, -2, x0, y0, x2, y2, x1, y1, d0, d2, d1, vscr[i0, 0], vscr[i0, 1],
+                          vscr[i2, 0], vscr[i2, 1], vscr[i1, 0], vscr[i1, 1], rec_face, rec_map, rec_xy, rec_plane)
 
 
 @pjit
