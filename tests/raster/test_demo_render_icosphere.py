@@ -1,0 +1,22 @@
+"""The icosphere demo runs headless and small."""
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+
+DEMO = Path(__file__).resolve().parents[2] / "demos" / "render_icosphere.py"
+
+
+def test_demo_writes_a_png(tmp_path):
+    import imageio.v3 as iio
+
+    spec = importlib.util.spec_from_file_location("render_icosphere_demo", DEMO)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    out = tmp_path / "sphere.png"
+    fb = mod.main([str(out), "--subdivisions", "2", "--width", "32", "--height", "24", "--samples", "4"])
+    img = iio.imread(out)
+    assert img.shape == (24, 32, 3) and img.dtype == np.uint8
+    assert img.max() > 200 and img[0, 0].max() == 0  # lit sphere on a black background
+    np.testing.assert_array_equal(img, mod._srgb_encode(fb.color[::-1]))

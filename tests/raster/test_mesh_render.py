@@ -1,0 +1,77 @@
+"""render_mesh: the default normal / depth / shaded fragment functions."""
+
+import numpy as np
+import pytest
+import trimesh
+
+from cgkit.raster import DrawCall, render, render_mesh, vertex_normals
+from cgkit.transform import Camera
+
+SPHERE = trimesh.creation.icosphere(subdivisions=3)
+CAM = Camera(eye=(0.4, 0.3, 2.8), target=(0, 0, 0), up=(0, 1, 0))
+
+
+def _reference(mode, n):
+    """The documented formulas in numpy, through the generic pipeline."""
+    v = SPHERE.vertices
+
+    def frag(fr):
+        nn = fr.attribute("normal")
+        nn = nn / np.linalg.norm(nn, axis=1, keepdims=True)
+        if mode == "normal":
+            return nn * 0.5 + 0.5
+        p = fr.attribute("position")
+        lv = CAM.eye - p
+        lv /= np.linalg.norm(lv, axis=1, keepdims=True)
+        d = np.maximum(0.0, (nn * lv).sum(axis=1))
+        return np.repeat((0.1 + 0.7 * d + 0.2 * d ** 32)[:, None], 3, axis=1)
+
+    d = DrawCall(v, SPHERE.faces, CAM.model_view_projection(), frag, {"normal": n, "position": v})
+    return render([d], width=40, height=40)
+
+
+@pytest.mark.parametrize("mode", ["normal", "shaded"])
+def test_modes_follow_their_formulas(mode):
+    n = vertex_normals(SPHERE.vertices, SPHERE.faces)
+    fb = render_mesh(SPHERE.vertices, SPHERE.faces, CAM, width=40, height=40, mode=mode)
+    ref = _reference(mode, n)
+    np.testing.assert_array_equal(fb.triangle_id, ref.triangle_id)
+    np.testing.assert_allclose(fb.color, ref.color, atol=1e-6)
+    assert fb.color.min() >= 0 and fb.color.max() <= 1
+
+
+def test_shaded_center_faces_the_head_light():
+    cam = Camera(eye=(0, 0, 3), target=(0, 0, 0), up=(0, 1, 0))
+    v = SPHERE.vertices
+    fb = render_mesh(v, SPHERE.faces, cam, width=41, height=41, mode="shaded", normals=v)
+    np.testing.assert_allclose(fb.color[20, 20], 1.0, atol=1e-3)  # N = L = H: 0.1 + 0.7 + 0.2
+    assert (fb.color[fb.triangle_id < 0] == 0).all()
+
+
+def test_depth_mode_shows_the_depth_buffer():
+    fb = render_mesh(SPHERE.vertices, SPHERE.faces, CAM, width=32, height=32, mode="depth")
+    hit = fb.triangle_id >= 0
+    np.testing.assert_allclose(fb.color[hit][:, 0], fb.depth[hit], atol=1e-6)
+
+
+def test_vertex_normals_are_area_weighted_like_libigl():
+    igl = pytest.importorskip("igl")
+    n = vertex_normals(SPHERE.vertices, SPHERE.faces)
+    ref = igl.per_vertex_normals(SPHERE.vertices, SPHERE.faces.astype(np.int64), igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_AREA)
+    np.testing.assert_allclose(n, ref, atol=1e-9)
+
+
+def test_render_mesh_msaa_and_culling():
+    a = render_mesh(SPHERE.vertices, SPHERE.faces, CAM, width=24, height=24, samples=4, cull_backfaces=True)
+    b = render_mesh(SPHERE.vertices, SPHERE.faces, CAM, width=24, height=24, samples=4)
+    np.testing.assert_array_equal(a.sample_triangle_id, b.sample_triangle_id)
+    np.testing.assert_allclose(a.color, b.color, atol=1e-6)
+
+
+def test_model_matrix_moves_the_mesh():
+    m = np.eye(4)
+    m[0, 3] = 0.5
+    a = render_mesh(SPHERE.vertices, SPHERE.faces, CAM, width=24, height=24, mode="shaded", model=m)
+    b = render_mesh(SPHERE.vertices + [0.5, 0, 0], SPHERE.faces, CAM, width=24, height=24, mode="shaded")
+    np.testing.assert_array_equal(a.triangle_id, b.triangle_id)
+    np.testing.assert_allclose(a.color, b.color, atol=1e-5)
