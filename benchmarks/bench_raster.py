@@ -37,7 +37,9 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks._harness import ProcessRunner, Remote, Table, compare, fmt_bytes, fmt_seconds, quick_mode
+from benchmarks._harness import (
+    ProcessRunner, Remote, Table, _read_status_kib, compare, fmt_bytes, fmt_seconds, quick_mode,
+)
 
 SCENES = {  # name: (kind, approximate triangle count)
     "sphere 10k": ("sphere", 10_000),
@@ -154,14 +156,6 @@ def gl_case(*, scene, width, height, samples):
     return run
 
 
-def _status_kib(field):
-    with open("/proc/self/status") as fh:
-        for line in fh:
-            if line.startswith(field + ":"):
-                return int(line.split()[1])
-    return 0
-
-
 def memory_case(*, renderer, **kwargs):
     """Callable: bytes by which one render raises this worker's peak RSS (VmHWM reset first)."""
     run = globals()[renderer](**kwargs)
@@ -171,9 +165,9 @@ def memory_case(*, renderer, **kwargs):
         _LAST.pop("out", None)
         with open("/proc/self/clear_refs", "w") as fh:
             fh.write("5")
-        base = _status_kib("VmRSS")
+        base = _read_status_kib("VmRSS")
         run()
-        return (_status_kib("VmHWM") - base) * 1024
+        return (_read_status_kib("VmHWM") - base) * 1024
     return measure
 
 

@@ -5,8 +5,8 @@ its own (PITFALLS.md: an OpenGL context sharing a process with another OpenGL
 user renders garbage). The same meshes and cameras are rendered by both:
 
 * coverage and triangle ownership agree at every pixel whose center lies
-  farther than ``EDGE_EPS`` from every projected (near/far clipped) triangle
-  edge. ``EDGE_EPS`` is not a fudge factor: both rasterizers snap vertices to
+  farther than ``edge_eps()`` from every projected (near/far clipped) triangle
+  edge. ``edge_eps()`` (~0.0055 px) is not a fudge factor: both rasterizers snap vertices to
   a sub-pixel grid (llvmpipe: 2^-8 px, ``FIXED_ORDER`` 8 in lp_rast.h; cgkit:
   its own grid), rounding each coordinate by at most half a cell, so a point
   of a snapped edge moves by at most ``sqrt(2)/2 * cell`` per renderer; a
@@ -44,12 +44,12 @@ def edge_eps() -> float:
 
 
 DEPTH_TOL = 1e-5
-# Shaded color: llvmpipe shades in float32 and interpolates normals with
-# barycentrics of its *snapped* vertices. The color 0.1 + 0.7 d + 0.2 d^32 has
-# |dc/dd| <= 0.7 + 6.4; d changes by at most ~0.05 per pixel on these meshes,
-# and snapping shifts the interpolation by <= EDGE_EPS (~0.006 px), so the
-# difference is bounded by ~7.1 * 0.05 * 0.006 ~ 2e-3, plus ~1e-5 from float32.
-COLOR_TOL = 3e-3
+# Shaded color: both renderers snap only the edge functions; depth (llvmpipe) and
+# perspective-correct barycentrics (both) come from the unsnapped projection, so
+# the colors differ by float32 rounding alone (llvmpipe shades in float32):
+# ~1e-6 in N.L, times |dc/dd| <= 0.7 + 0.2 * 32 = 7.1 for c = 0.1 + 0.7 d + 0.2 d^32,
+# i.e. ~1e-5 (observed max 1.1e-5 on these scenes). The tolerance leaves a factor ~10.
+COLOR_TOL = 1e-4
 
 
 # --------------------------------------------------------------------------- the OpenGL side
