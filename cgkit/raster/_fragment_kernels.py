@@ -203,6 +203,7 @@ def resolve_ids_kernel(id_buf, depth_buf, rec_face, bases, sample_face, sample_d
     h, w, ns = id_buf.shape
     nd = bases.shape[0] - 1
     per_sample = sample_face.shape[0] > 0
+    per_sample_draw = sample_draw.shape[0] > 0
     for y in prange(h):
         for x in range(w):
             best = 0
@@ -226,6 +227,7 @@ def resolve_ids_kernel(id_buf, depth_buf, rec_face, bases, sample_face, sample_d
                         dr += 1
                 if per_sample:
                     sample_face[y, x, s] = fc
+                if per_sample_draw:
                     sample_draw[y, x, s] = dr
                 if s == best:
                     face_out[y, x] = fc

@@ -67,7 +67,9 @@ class Framebuffer:
     sample_depth : ndarray, shape (H, W, S), float32, or None
         Per-sample depth (None with one sample).
     sample_triangle_id, sample_draw_id : ndarray, shape (H, W, S), int64, or None
-        Per-sample face and draw-call ids (None with one sample).
+        Per-sample face and draw-call ids (None with one sample;
+        ``sample_draw_id`` is also None for a single draw call, where every
+        covered sample belongs to draw 0 and storing it would cost a pass).
     sample_color : ndarray, shape (H, W, S, C), float32, or None
         Per-sample color before the resolve: always for SSAA; for MSAA only
         when a non-box resolve filter needed it; else None (MSAA with the box
@@ -124,3 +126,4 @@ class Framebuffer:
         if a is None:
             raise ValueError(f"`buffer` {buffer!r} is not stored in this framebuffer")
         return top_row_first(a)
+

@@ -121,5 +121,7 @@ def render_mesh(vertices, faces, camera, *, width, height, samples=1, mode="norm
                 out = np.empty((len(frags), 3))
                 M.headlight_kernel(n, v, f, frags.triangle_id, frags.barycentric, eye, out)
                 return out
-    draw = DrawCall(v, f, mvp, fragment, attrs, cull_backfaces)
+    if not isinstance(cull_backfaces, (bool, np.bool_)):
+        raise TypeError(f"`cull_backfaces` must be a bool; got {type(cull_backfaces).__name__}")
+    draw = DrawCall._trusted(v, f, mvp, fragment, attrs, cull_backfaces)  # validated above
     return render([draw], width=width, height=height, samples=samples, **options)

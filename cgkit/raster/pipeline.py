@@ -99,6 +99,15 @@ class DrawCall:
         if not isinstance(self.cull_backfaces, (bool, np.bool_)):
             raise TypeError(f"`cull_backfaces` must be a bool; got {type(self.cull_backfaces).__name__}")
 
+    @classmethod
+    def _trusted(cls, vertices, faces, transform, fragment, attributes, cull_backfaces):
+        """A DrawCall from arguments already validated (contiguous float64 / int64)."""
+        d = object.__new__(cls)
+        for k, v in (("vertices", vertices), ("faces", faces), ("transform", transform), ("fragment", fragment),
+                     ("attributes", dict(attributes)), ("cull_backfaces", bool(cull_backfaces))):
+            object.__setattr__(d, k, v)
+        return d
+
     def clip_positions(self) -> np.ndarray:
         """(N, 4) clip-space positions ``[v, 1] @ transform.T``."""
         v = self.vertices
@@ -239,7 +248,7 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
     one = s == 1
     shape = (0, 0, 0) if one else (h, w, s)
     sample_face = np.empty(shape, np.int64)
-    sample_draw = np.empty(shape, np.int64)
+    sample_draw = np.empty(shape if len(geoms) > 1 else (0, 0, 0), np.int64)
     tri = np.empty((h, w), np.int64)
     drw = np.empty((h, w), np.int64)
     depth = np.empty((h, w), np.float32)
@@ -273,7 +282,7 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
         color=np.ascontiguousarray(color, dtype=np.float32), depth=depth, triangle_id=tri, draw_id=drw,
         sample_offsets=offsets, antialias=mode,
         sample_depth=None if one else depth_buf, sample_triangle_id=None if one else sample_face,
-        sample_draw_id=None if one else sample_draw, sample_color=sample_color)
+        sample_draw_id=None if one or len(geoms) < 2 else sample_draw, sample_color=sample_color)
 
 
 def rasterize(clip_positions, faces, *, width, height, samples=1, fragment=None, attributes=None,

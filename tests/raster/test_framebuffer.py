@@ -32,7 +32,7 @@ def test_multisample_buffers():
     fb = _fb(4)
     assert fb.sample_depth.shape == (4, 4, 4) and fb.sample_depth.dtype == np.float32
     assert fb.sample_triangle_id.shape == (4, 4, 4) and fb.sample_triangle_id.dtype == np.int64
-    assert fb.sample_draw_id.shape == (4, 4, 4)
+    assert fb.sample_draw_id is None  # one draw call: all covered samples are draw 0
     assert fb.sample_color is None  # MSAA with the box resolve keeps no sample colors
     np.testing.assert_array_equal(fb.image("sample_depth"), fb.sample_depth[::-1])
 
