@@ -161,8 +161,10 @@ def memory_case(*, renderer, **kwargs):
     run = globals()[renderer](**kwargs)
 
     def measure():
-        run()  # warm: lazy allocations of the first render are not the steady cost
-        _LAST.pop("out", None)
+        # Warm first (lazy allocations of a first render are not the steady cost). The warm
+        # result stays alive, so the measured render cannot reuse its freed pages: the rise
+        # counts the new output arrays and every temporary.
+        run()
         with open("/proc/self/clear_refs", "w") as fh:
             fh.write("5")
         base = _read_status_kib("VmRSS")
@@ -253,7 +255,7 @@ def compile_times(directory):
 # --------------------------------------------------------------------------- the table
 
 COLUMNS = ["scene", "triangles", "resolution", "samples", "cgkit", "opengl", "cgkit/GL", "target", "meets",
-           "cgkit peak", "GL peak", "coverage differs"]
+           "cgkit peak", "GL peak", "GL framebuffers", "coverage differs"]
 
 
 def run_row(cg, gl, table, scene, resolution, samples, repeats):
@@ -276,12 +278,16 @@ def run_row(cg, gl, table, scene, resolution, samples, repeats):
     mem_g = gl.call("memory")
     gl.drop("memory")
     n_faces = len(build_scene(scene)[1])
+    # OpenGL's renderbuffers (RGBA32F color + 32-bit depth per sample, plus the resolve
+    # target with MSAA) are allocated when the row is prepared, so its peak rise omits them.
+    gl_fb = w * h * (samples * 20 + (20 if samples > 1 else 0))
     ratio = t["cgkit"].ratio_to(t["opengl"])
     target = 0.5 if n_faces >= 1_000_000 else 1.0
     table.add(scene=scene, triangles=n_faces, resolution=f"{w}x{h}", samples=samples,
               cgkit=t["cgkit"], opengl=t["opengl"], **{"cgkit/GL": ratio}, target=f"<= {target}",
               meets="yes" if ratio <= target else "NO", **{"cgkit peak": fmt_bytes(mem_c),
                                                           "GL peak": fmt_bytes(mem_g),
+                                                          "GL framebuffers": fmt_bytes(gl_fb),
                                                           "coverage differs": f"{100 * differs:.3f}%"})
 
 
@@ -306,7 +312,8 @@ def main(argv=None):
     table = Table(name, "cgkit.raster vs OpenGL (Mesa llvmpipe), shaded, color + depth read back", COLUMNS,
                   notes="Medians of interleaved repeats (± half the max-min spread), each renderer in its "
                         "own process. Target: cgkit/GL <= 1.0 on every row, <= 0.5 at >= 1M triangles. "
-                        "Peak: VmHWM rise during one render in the worker. 'coverage differs': share of "
+                        "Peak: VmHWM rise during one render in the worker (previous output still alive); "
+                        "'GL framebuffers': OpenGL's renderbuffers, resident before the call. 'coverage differs': share of "
                         "pixels covered in one render only (anti-aliased edges count at 4x). "
                         f"{repeats} timed repeats after 1 warm-up per row.")
     cg, gl = ProcessRunner(), ProcessRunner()
