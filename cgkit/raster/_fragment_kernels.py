@@ -74,6 +74,98 @@ def _screen_of_clip(x, y, z, w, hw, hh):
     return (x * iw + 1.0) * hw, (y * iw + 1.0) * hh, 0.5 - 0.5 * z * iw, iw
 
 
+@jit
+def _fragment(i, t, px, py, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map, hw, hh, want_derivs,
+              bary, depth, face, bdx, bdy):
+    """Fragment ``i`` of record ``t`` at screen point (px, py): see :func:`fragment_kernel`."""
+    sub = 1.0 / SUBPIXEL
+    f = rec_face[t]
+    m = rec_map[t]
+    face[i] = f
+    if m < 0:
+        v0 = faces[f, 0]
+        v1 = faces[f, 1] if m == -1 else faces[f, 2]
+        v2 = faces[f, 2] if m == -1 else faces[f, 1]
+        x0, y0, d0, w0 = vscr[v0, 0], vscr[v0, 1], vscr[v0, 2], vscr[v0, 3]
+        x1, y1, d1, w1 = vscr[v1, 0], vscr[v1, 1], vscr[v1, 2], vscr[v1, 3]
+        x2, y2, d2, w2 = vscr[v2, 0], vscr[v2, 1], vscr[v2, 2], vscr[v2, 3]
+    else:
+        x0, y0, d0, w0 = _screen_of_clip(side_clip[m, 0, 0], side_clip[m, 0, 1], side_clip[m, 0, 2],
+                                         side_clip[m, 0, 3], hw, hh)
+        x1, y1, d1, w1 = _screen_of_clip(side_clip[m, 1, 0], side_clip[m, 1, 1], side_clip[m, 1, 2],
+                                         side_clip[m, 1, 3], hw, hh)
+        x2, y2, d2, w2 = _screen_of_clip(side_clip[m, 2, 0], side_clip[m, 2, 1], side_clip[m, 2, 2],
+                                         side_clip[m, 2, 3], hw, hh)
+    clamp = False
+    for attempt in range(2):
+        if attempt == 1:
+            x0, y0 = rec_xy[t, 0] * sub, rec_xy[t, 1] * sub
+            x1, y1 = rec_xy[t, 2] * sub, rec_xy[t, 3] * sub
+            x2, y2 = rec_xy[t, 4] * sub, rec_xy[t, 5] * sub
+            clamp = True
+        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+        ia = 1.0 / area if area != 0.0 else 0.0
+        # d l_i / dx, d l_i / dy and l_i
+        g0x = -(y2 - y1) * ia
+        g0y = (x2 - x1) * ia
+        g1x = -(y0 - y2) * ia
+        g1y = (x0 - x2) * ia
+        l0 = ((x2 - x1) * (py - y1) - (y2 - y1) * (px - x1)) * ia
+        l1 = ((x0 - x2) * (py - y2) - (y0 - y2) * (px - x2)) * ia
+        l2 = 1.0 - l0 - l1
+        if clamp:
+            l0 = min(max(l0, 0.0), 1.0)
+            l1 = min(max(l1, 0.0), 1.0)
+            l2 = min(max(l2, 0.0), 1.0)
+            s = l0 + l1 + l2
+            if s > 0.0:
+                l0 /= s
+                l1 /= s
+                l2 /= s
+            else:
+                l0 = l1 = l2 = 1.0 / 3.0
+        g2x = -g0x - g1x
+        g2y = -g0y - g1y
+        q0 = l0 * w0
+        q1 = l1 * w1
+        q2 = l2 * w2
+        qs = q0 + q1 + q2
+        if area != 0.0 and qs > 0.0 and np.isfinite(qs):
+            break
+    iq = 1.0 / qs
+    s0 = q0 * iq
+    s1 = q1 * iq
+    s2 = q2 * iq
+    depth[i] = l0 * d0 + l1 * d1 + l2 * d2
+    if want_derivs:
+        qx = g0x * w0 + g1x * w1 + g2x * w2
+        qy = g0y * w0 + g1y * w1 + g2y * w2
+        s0x = (g0x * w0 - s0 * qx) * iq
+        s1x = (g1x * w1 - s1 * qx) * iq
+        s2x = (g2x * w2 - s2 * qx) * iq
+        s0y = (g0y * w0 - s0 * qy) * iq
+        s1y = (g1y * w1 - s1 * qy) * iq
+        s2y = (g2y * w2 - s2 * qy) * iq
+    else:
+        s0x = s1x = s2x = s0y = s1y = s2y = 0.0
+    if m == -1:
+        bary[i, 0], bary[i, 1], bary[i, 2] = s0, s1, s2
+        if want_derivs:
+            bdx[i, 0], bdx[i, 1], bdx[i, 2] = s0x, s1x, s2x
+            bdy[i, 0], bdy[i, 1], bdy[i, 2] = s0y, s1y, s2y
+    elif m == -2:
+        bary[i, 0], bary[i, 2], bary[i, 1] = s0, s1, s2
+        if want_derivs:
+            bdx[i, 0], bdx[i, 2], bdx[i, 1] = s0x, s1x, s2x
+            bdy[i, 0], bdy[i, 2], bdy[i, 1] = s0y, s1y, s2y
+    else:
+        for j in range(3):
+            bary[i, j] = s0 * side_map[m, 0, j] + s1 * side_map[m, 1, j] + s2 * side_map[m, 2, j]
+            if want_derivs:
+                bdx[i, j] = s0x * side_map[m, 0, j] + s1x * side_map[m, 1, j] + s2x * side_map[m, 2, j]
+                bdy[i, j] = s0y * side_map[m, 0, j] + s1y * side_map[m, 1, j] + s2y * side_map[m, 2, j]
+
+
 @pjit
 def fragment_kernel(frag_rec, frag_px, frag_py, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map,
                     width, height, want_derivs, bary, depth, face, bdx, bdy):
@@ -88,93 +180,57 @@ def fragment_kernel(frag_rec, frag_px, frag_py, rec_face, rec_map, rec_xy, faces
     """
     hw = 0.5 * width
     hh = 0.5 * height
-    sub = 1.0 / SUBPIXEL
     for i in prange(frag_rec.shape[0]):
-        t = frag_rec[i]
-        f = rec_face[t]
-        m = rec_map[t]
-        face[i] = f
-        if m < 0:
-            v0 = faces[f, 0]
-            v1 = faces[f, 1] if m == -1 else faces[f, 2]
-            v2 = faces[f, 2] if m == -1 else faces[f, 1]
-            x0, y0, d0, w0 = vscr[v0, 0], vscr[v0, 1], vscr[v0, 2], vscr[v0, 3]
-            x1, y1, d1, w1 = vscr[v1, 0], vscr[v1, 1], vscr[v1, 2], vscr[v1, 3]
-            x2, y2, d2, w2 = vscr[v2, 0], vscr[v2, 1], vscr[v2, 2], vscr[v2, 3]
-        else:
-            x0, y0, d0, w0 = _screen_of_clip(side_clip[m, 0, 0], side_clip[m, 0, 1], side_clip[m, 0, 2],
-                                             side_clip[m, 0, 3], hw, hh)
-            x1, y1, d1, w1 = _screen_of_clip(side_clip[m, 1, 0], side_clip[m, 1, 1], side_clip[m, 1, 2],
-                                             side_clip[m, 1, 3], hw, hh)
-            x2, y2, d2, w2 = _screen_of_clip(side_clip[m, 2, 0], side_clip[m, 2, 1], side_clip[m, 2, 2],
-                                             side_clip[m, 2, 3], hw, hh)
-        px = frag_px[i]
-        py = frag_py[i]
-        clamp = False
-        for attempt in range(2):
-            if attempt == 1:
-                x0, y0 = rec_xy[t, 0] * sub, rec_xy[t, 1] * sub
-                x1, y1 = rec_xy[t, 2] * sub, rec_xy[t, 3] * sub
-                x2, y2 = rec_xy[t, 4] * sub, rec_xy[t, 5] * sub
-                clamp = True
-            area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
-            ia = 1.0 / area if area != 0.0 else 0.0
-            # d l_i / dx, d l_i / dy and l_i
-            g0x = -(y2 - y1) * ia
-            g0y = (x2 - x1) * ia
-            g1x = -(y0 - y2) * ia
-            g1y = (x0 - x2) * ia
-            l0 = ((x2 - x1) * (py - y1) - (y2 - y1) * (px - x1)) * ia
-            l1 = ((x0 - x2) * (py - y2) - (y0 - y2) * (px - x2)) * ia
-            l2 = 1.0 - l0 - l1
-            if clamp:
-                l0 = min(max(l0, 0.0), 1.0)
-                l1 = min(max(l1, 0.0), 1.0)
-                l2 = min(max(l2, 0.0), 1.0)
-                s = l0 + l1 + l2
-                if s > 0.0:
-                    l0 /= s
-                    l1 /= s
-                    l2 /= s
-                else:
-                    l0 = l1 = l2 = 1.0 / 3.0
-            g2x = -g0x - g1x
-            g2y = -g0y - g1y
-            q0 = l0 * w0
-            q1 = l1 * w1
-            q2 = l2 * w2
-            qs = q0 + q1 + q2
-            if area != 0.0 and qs > 0.0 and np.isfinite(qs):
-                break
-        iq = 1.0 / qs
-        s0 = q0 * iq
-        s1 = q1 * iq
-        s2 = q2 * iq
-        depth[i] = l0 * d0 + l1 * d1 + l2 * d2
-        if want_derivs:
-            qx = g0x * w0 + g1x * w1 + g2x * w2
-            qy = g0y * w0 + g1y * w1 + g2y * w2
-            s0x = (g0x * w0 - s0 * qx) * iq
-            s1x = (g1x * w1 - s1 * qx) * iq
-            s2x = (g2x * w2 - s2 * qx) * iq
-            s0y = (g0y * w0 - s0 * qy) * iq
-            s1y = (g1y * w1 - s1 * qy) * iq
-            s2y = (g2y * w2 - s2 * qy) * iq
-        else:
-            s0x = s1x = s2x = s0y = s1y = s2y = 0.0
-        if m == -1:
-            bary[i, 0], bary[i, 1], bary[i, 2] = s0, s1, s2
-            bdx[i, 0], bdx[i, 1], bdx[i, 2] = s0x, s1x, s2x
-            bdy[i, 0], bdy[i, 1], bdy[i, 2] = s0y, s1y, s2y
-        elif m == -2:
-            bary[i, 0], bary[i, 2], bary[i, 1] = s0, s1, s2
-            bdx[i, 0], bdx[i, 2], bdx[i, 1] = s0x, s1x, s2x
-            bdy[i, 0], bdy[i, 2], bdy[i, 1] = s0y, s1y, s2y
-        else:
-            for j in range(3):
-                bary[i, j] = s0 * side_map[m, 0, j] + s1 * side_map[m, 1, j] + s2 * side_map[m, 2, j]
-                bdx[i, j] = s0x * side_map[m, 0, j] + s1x * side_map[m, 1, j] + s2x * side_map[m, 2, j]
-                bdy[i, j] = s0y * side_map[m, 0, j] + s1y * side_map[m, 1, j] + s2y * side_map[m, 2, j]
+        _fragment(i, frag_rec[i], frag_px[i], frag_py[i], rec_face, rec_map, rec_xy, faces, vscr, side_clip,
+                  side_map, hw, hh, want_derivs, bary, depth, face, bdx, bdy)
+
+
+@pjit
+def sample_fragments_kernel(id_buf, lo, hi, row_offsets, sfx, sfy, rec_face, rec_map, rec_xy, faces, vscr,
+                            side_clip, side_map, width, height, fx, fy, fs, pos, bary, depth, face):
+    """One fragment per sample whose record lies in ``[lo, hi)``, in (y, x, s) order,
+    written directly (pixel, sample, position, barycentrics, depth, face)."""
+    h, w, ns = id_buf.shape
+    hw = 0.5 * width
+    hh = 0.5 * height
+    dummy = np.empty((0, 3))
+    for y in prange(h):
+        m = row_offsets[y]
+        for x in range(w):
+            for s in range(ns):
+                t = id_buf[y, x, s]
+                if t >= lo and t < hi:
+                    px = x + sfx[s]
+                    py = y + sfy[s]
+                    fx[m] = x
+                    fy[m] = y
+                    fs[m] = s
+                    pos[m, 0] = px
+                    pos[m, 1] = py
+                    _fragment(m, t - lo, px, py, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map,
+                              hw, hh, False, bary, depth, face, dummy, dummy)
+                    m += 1
+
+
+@pjit
+def gather_colors_kernel(id_buf, lo, hi, row_offsets, colors, clear, out):
+    """Write every sample of ``out`` (H, W, S, C): the fragment's color where the
+    sample's record lies in ``[lo, hi)``, ``clear`` where no record covers it,
+    untouched where another draw call owns it. Fragments are in (y, x, s) order."""
+    h, w, ns = id_buf.shape
+    c = colors.shape[1]
+    for y in prange(h):
+        m = row_offsets[y]
+        for x in range(w):
+            for s in range(ns):
+                t = id_buf[y, x, s]
+                if t >= lo and t < hi:
+                    for j in range(c):
+                        out[y, x, s, j] = colors[m, j]
+                    m += 1
+                elif t < 0:
+                    for j in range(c):
+                        out[y, x, s, j] = clear[j]
 
 
 @pjit
@@ -213,7 +269,8 @@ def resolve_ids_kernel(id_buf, depth_buf, rec_face, bases, sample_face, sample_d
                 if d < bd:
                     bd = d
                     best = s
-            depth_out[y, x] = bd
+            if ns > 1:
+                depth_out[y, x] = bd
             for s in range(ns):
                 if s != best and not per_sample:
                     continue
@@ -248,27 +305,6 @@ def pixel_count_kernel(id_buf, lo, hi, counts):
         counts[y] = c
 
 
-@pjit
-def pixel_write_kernel(id_buf, lo, hi, offsets, sfx, sfy, frag_idx, frag_x, frag_y, frag_s, frag_rec,
-                       frag_px, frag_py):
-    """One fragment per sample whose record lies in ``[lo, hi)``, in (y, x, s) order."""
-    h, w, ns = id_buf.shape
-    for y in prange(h):
-        m = offsets[y]
-        for x in range(w):
-            for s in range(ns):
-                t = id_buf[y, x, s]
-                if t >= lo and t < hi:
-                    frag_idx[m] = (y * w + x) * ns + s
-                    frag_x[m] = x
-                    frag_y[m] = y
-                    frag_s[m] = s
-                    frag_rec[m] = t - lo
-                    frag_px[m] = x + sfx[s]
-                    frag_py[m] = y + sfy[s]
-                    m += 1
-
-
 @jit
 def accumulate_kernel(frag_pix, weight, colors, out):
     """``out[frag_pix[i]] += weight[i] * colors[i]`` (serial: fragments share pixels)."""
@@ -278,16 +314,6 @@ def accumulate_kernel(frag_pix, weight, colors, out):
         wt = weight[i]
         for j in range(c):
             out[p, j] += wt * colors[i, j]
-
-
-@pjit
-def scatter_rows_kernel(index, colors, out):
-    """``out[index[i]] = colors[i]`` (indices distinct)."""
-    c = colors.shape[1]
-    for i in prange(index.shape[0]):
-        p = index[i]
-        for j in range(c):
-            out[p, j] = colors[i, j]
 
 
 @pjit

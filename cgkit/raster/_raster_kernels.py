@@ -97,7 +97,7 @@ def _owned(a, b):
 
 @pjit
 def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height, ts, ntx,
-                  sox, soy, sfx, sfy, mode, id_base, depth_buf, id_buf):
+                  sox, soy, sfx, sfy, mode, fresh, id_base, depth_buf, id_buf):
     """Visibility pass: per tile, rasterize its bin into a tile-local z-buffer.
 
     ``depth_buf`` (H, W, S) float32 and ``id_buf`` (H, W, S) int32 hold the
@@ -108,6 +108,8 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
     less than the stored one (so equal depths keep the earlier triangle);
     1 (painter's algorithm): always written; 2 (hit counting, for tests):
     ``id_buf`` counts the triangles covering each sample, depth untouched.
+    With ``fresh`` the buffers are not read: every tile (also those with an
+    empty bin) starts from the clear values (depth 1, id -1) and is written.
     """
     ns = sox.shape[0]
     ntiles = tile_order.shape[0]
@@ -115,7 +117,7 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
         tile = tile_order[j]
         b0 = tile_start[tile]
         b1 = tile_start[tile + 1]
-        if b0 == b1:
+        if b0 == b1 and not fresh:
             continue
         tx0 = (tile % ntx) * ts
         ty0 = (tile // ntx) * ts
@@ -123,14 +125,25 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
         ty1 = min(ty0 + ts, height) - 1
         tw = tx1 - tx0 + 1
         th = ty1 - ty0 + 1
+        if b0 == b1:
+            for yy in range(th):
+                for xx in range(tw):
+                    for s in range(ns):
+                        depth_buf[ty0 + yy, tx0 + xx, s] = 1.0
+                        id_buf[ty0 + yy, tx0 + xx, s] = -1
+            continue
         zb = np.empty(tw * th * ns, np.float32)
         ib = np.empty(tw * th * ns, np.int32)
-        for yy in range(th):
-            for xx in range(tw):
-                for s in range(ns):
-                    q = (yy * tw + xx) * ns + s
-                    zb[q] = depth_buf[ty0 + yy, tx0 + xx, s]
-                    ib[q] = id_buf[ty0 + yy, tx0 + xx, s]
+        if fresh:
+            zb[:] = 1.0
+            ib[:] = -1
+        else:
+            for yy in range(th):
+                for xx in range(tw):
+                    for s in range(ns):
+                        q = (yy * tw + xx) * ns + s
+                        zb[q] = depth_buf[ty0 + yy, tx0 + xx, s]
+                        ib[q] = id_buf[ty0 + yy, tx0 + xx, s]
         e0s = np.empty(ns, np.int64)
         e1s = np.empty(ns, np.int64)
         e2s = np.empty(ns, np.int64)

@@ -223,8 +223,12 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
     box = isinstance(filter, str) and filter == "box" and filter_radius is None
 
     # visibility pass, draw call after draw call, into shared sample buffers
-    depth_buf = np.ones((h, w, s), np.float32)
-    id_buf = np.full((h, w, s), -1, np.int32)
+    # the first draw call's visibility pass writes every sample (clear values where empty)
+    depth_buf = np.empty((h, w, s), np.float32)
+    id_buf = np.empty((h, w, s), np.int32)
+    if not draws:
+        depth_buf[:] = 1.0
+        id_buf[:] = -1
     geoms, bases = [], []
     base = 0
     for d in draws:
@@ -234,7 +238,7 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
             raise ValueError("`draws`: more than 2**31 - 2 triangles in total after clipping")
         order = painter_order(g) if visibility == "painter" else g.order
         visibility_pass(g, order, offsets, depth_buf, id_buf, base, mode=visibility,
-                        tile_size=tile_size)
+                        tile_size=tile_size, fresh=not geoms)
         geoms.append(g)
         bases.append(base)
         base += g.n_records
@@ -247,29 +251,30 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
     bases_arr = np.array(bases + [base], np.int64)
     one = s == 1
     shape = (0, 0, 0) if one else (h, w, s)
+    if one:
+        depth = depth_buf[:, :, 0]
+    else:
+        depth = np.empty((h, w), np.float32)
     sample_face = np.empty(shape, np.int64)
     sample_draw = np.empty(shape if len(geoms) > 1 else (0, 0, 0), np.int64)
     tri = np.empty((h, w), np.int64)
     drw = np.empty((h, w), np.int64)
-    depth = np.empty((h, w), np.float32)
     F.resolve_ids_kernel(id_buf, depth_buf, rec_face, bases_arr, sample_face, sample_draw, tri, drw, depth)
 
     # deferred shading, one fragment call per draw call
     sample_color = None
     clear32 = clear.astype(np.float32)
-    if mode == "none":
-        target = np.empty((h * w, ch), np.float32)
-        target[:] = clear32
-    elif mode == "msaa" and box:
+    if mode == "msaa" and box:
         target = np.zeros((h * w, ch), np.float32)
-    else:
+    else:  # every sample is written: a color by its draw call, the clear color where uncovered
         target = np.empty((h, w, s, ch), np.float32)
-        target[:] = clear32
+        if not draws or mode == "msaa":
+            target[:] = clear32
     for k, (d, g) in enumerate(zip(draws, geoms)):
-        shade_draw(k, d, g, bases[k], id_buf, offsets, mode, ch, target, filter_is_box=box)
+        shade_draw(k, d, g, bases[k], id_buf, offsets, mode, ch, clear, target, filter_is_box=box)
 
     if mode == "none":
-        color = target.reshape(h, w, ch)
+        color = target[:, :, 0, :]
     elif mode == "msaa" and box:
         color = target.reshape(h, w, ch)
         if np.any(clear != 0):

@@ -39,17 +39,16 @@ def _colors(draw, frags, channels, k):
     return np.ascontiguousarray(c)
 
 
-def shade_draw(k, draw, geometry, lo, id_buf, offsets, antialias, channels, target, filter_is_box=True):
+def shade_draw(k, draw, geometry, lo, id_buf, offsets, antialias, channels, clear, target, filter_is_box=True):
     """Shade the visible samples of draw call ``k`` (records ``[lo, lo + T)``) into ``target``.
 
-    ``target`` is (H*W, C) pixel colors for one sample and for MSAA with the
-    box filter (accumulated with weight coverage/S), or (H, W, S, C) sample
-    colors for SSAA and for MSAA with another filter.
+    ``target`` is (H*W, C) pixel colors for MSAA with the box filter
+    (accumulated with weight coverage/S), else (H, W, S, C) sample colors
+    (one sample, SSAA, MSAA with another filter). Uncovered samples of a
+    (H, W, S, C) target receive ``clear`` (except for MSAA).
     """
     h, w, s = id_buf.shape
     hi = lo + geometry.n_records
-    if geometry.n_records == 0:
-        return
     if antialias == "msaa" and s > 1:
         counts = np.empty((h, w), np.int64)
         F.msaa_count_kernel(id_buf, lo, hi, counts)
@@ -73,25 +72,39 @@ def shade_draw(k, draw, geometry, lo, id_buf, offsets, antialias, channels, targ
         offs = np.zeros(h + 1, np.int64)
         np.cumsum(counts, out=offs[1:])
         m = int(offs[-1])
-        idx = np.empty(m, np.int64)
         fx = np.empty(m, np.int64)
         fy = np.empty(m, np.int64)
         sample = np.empty(m, np.int64)
-        rec = np.empty(m, np.int32)
-        px = np.empty(m)
-        py = np.empty(m)
-        F.pixel_write_kernel(id_buf, lo, hi, offs, np.ascontiguousarray(offsets[:, 0]),
-                             np.ascontiguousarray(offsets[:, 1]), idx, fx, fy, sample, rec, px, py)
+        pos = np.empty((m, 2))
+        bary = np.empty((m, 3))
+        depth = np.empty(m)
+        face = np.empty(m, np.int64)
+        if m:
+            F.sample_fragments_kernel(id_buf, lo, hi, offs, np.ascontiguousarray(offsets[:, 0]),
+                                      np.ascontiguousarray(offsets[:, 1]), geometry.rec_face, geometry.rec_map,
+                                      geometry.rec_xy, geometry.faces, geometry.vscr, geometry.side_clip,
+                                      geometry.side_map, w, h, fx, fy, sample, pos, bary, depth, face)
         cov = np.ones(m)
-        pix = idx // s if s > 1 else idx
-    if rec.shape[0] == 0:
-        return
-    bary, depth, face, _, _ = _fragment_geometry(geometry, rec, px, py, w, h, False)
+    if antialias == "msaa" and s > 1:
+        bary, depth, face, _, _ = _fragment_geometry(geometry, rec, px, py, w, h, False)
+        pos = np.stack([px, py], axis=1)
+    else:
+        # records and positions are only needed again for derivatives, on request
+        rec = px = py = None
 
     def derivatives():
-        return _fragment_geometry(geometry, rec, px, py, w, h, True)[3:]
+        r, x, y = rec, px, py
+        if r is None:
+            r = (id_buf[fy, fx, sample] - lo).astype(np.int32)
+            x, y = np.ascontiguousarray(pos[:, 0]), np.ascontiguousarray(pos[:, 1])
+        return _fragment_geometry(geometry, r, x, y, w, h, True)[3:]
 
-    frags = Fragments(x=fx, y=fy, sample=sample, position=np.stack([px, py], axis=1),
+    if len(face) == 0:
+        if antialias != "msaa" or s == 1:  # still clear the uncovered samples
+            F.gather_colors_kernel(id_buf, lo, hi, offs, np.empty((0, channels)), clear, target)
+        return
+
+    frags = Fragments(x=fx, y=fy, sample=sample, position=pos,
                       barycentric=bary, depth=depth, triangle_id=face, coverage=cov, draw=k,
                       faces=geometry.faces, vertex_attributes=draw.attributes, _derivatives=derivatives)
     colors = _colors(draw, frags, channels, k)
@@ -100,7 +113,5 @@ def shade_draw(k, draw, geometry, lo, id_buf, offsets, antialias, channels, targ
             F.accumulate_kernel(pix, cov, colors, target)
         else:
             F.msaa_sample_colors_kernel(id_buf, lo, hi, offs, rec, colors, target)
-    elif s > 1:
-        F.scatter_rows_kernel(idx, colors, target.reshape(h * w * s, channels))
     else:
-        F.scatter_rows_kernel(idx, colors, target)
+        F.gather_colors_kernel(id_buf, lo, hi, offs, colors, clear, target)

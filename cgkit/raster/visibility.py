@@ -52,7 +52,8 @@ def painter_order(geometry):
     return valid[np.argsort(-key, kind="stable")].astype(np.int32)
 
 
-def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mode="zbuffer", tile_size=None):
+def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mode="zbuffer", tile_size=None,
+                    fresh=False):
     """Rasterize one draw call's records into the sample buffers (in place).
 
     Parameters
@@ -69,9 +70,12 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
         Strict ``less`` depth test; overwrite (painter's algorithm); or count
         in ``id_buf`` the triangles covering each sample (no depth test: the
         fill rule's one-owner property made visible).
+    fresh : bool
+        The buffers hold no earlier draw call: they are not read, and every
+        sample is written (clear values where nothing is drawn).
     """
     h, w, s = depth_buf.shape
-    if order.shape[0] == 0:
+    if order.shape[0] == 0 and not fresh:
         return
     ts = tile_size or tile_size_for(s)
     ntx, nty = -(-w // ts), -(-h // ts)
@@ -94,7 +98,7 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     R.bin_fill_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, ts, ntx, *lims, pos, bins)
     tile_order = _balanced_order(per_tile, num_threads())
     R.raster_kernel(geometry.rec_xy, geometry.rec_plane, bins, tile_start, tile_order, w, h, ts, ntx,
-                    sox, soy, sfx, sfy, _MODES[mode], int(id_base), depth_buf, id_buf)
+                    sox, soy, sfx, sfy, _MODES[mode], bool(fresh), int(id_base), depth_buf, id_buf)
 
 
 def coverage_counts(geometry, offsets, width, height, *, tile_size=None):
