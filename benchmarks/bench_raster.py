@@ -128,6 +128,7 @@ def cgkit_case(*, scene, width, height, samples):
         color, depth = np.asarray(fb.color), np.asarray(fb.depth)
         _LAST["out"] = (color, depth)
         return color, depth
+    _LAST["run"] = run
     return run
 
 
@@ -153,24 +154,29 @@ def gl_case(*, scene, width, height, samples):
         color, depth = r.render(mvp, eye=eye, mode="shaded")
         _LAST["out"] = (color, depth)
         return color, depth
+    _LAST["run"] = run
     return run
 
 
-def memory_case(*, renderer, **kwargs):
-    """Callable: bytes by which one render raises this worker's peak RSS (VmHWM reset first)."""
-    run = globals()[renderer](**kwargs)
+def memory_case():
+    """Callable: bytes by which one more render of this worker's last prepared case raises its
+    peak RSS (VmHWM reset first). The previous output stays alive, so the render cannot reuse
+    its freed pages: the rise counts the new output arrays and every temporary."""
+    run = _LAST["run"]
 
     def measure():
-        # Warm first (lazy allocations of a first render are not the steady cost). The warm
-        # result stays alive, so the measured render cannot reuse its freed pages: the rise
-        # counts the new output arrays and every temporary.
-        run()
         with open("/proc/self/clear_refs", "w") as fh:
             fh.write("5")
         base = _read_status_kib("VmRSS")
         run()
         return (_read_status_kib("VmHWM") - base) * 1024
     return measure
+
+
+def free_case():
+    """Drop this worker's last render (output and callable) so rows do not pile up memory."""
+    _LAST.clear()
+    return lambda: None
 
 
 def summary_case():
@@ -269,14 +275,14 @@ def run_row(cg, gl, table, scene, resolution, samples, repeats):
     gl.prepare("summary", "benchmarks.bench_raster:summary_case")
     (cov_c, _), (cov_g, _) = cg.call("summary"), gl.call("summary")
     differs = np.unpackbits(cov_c ^ cov_g)[: w * h].mean()
-    cg.drop("render")
-    gl.drop("render")
-    cg.prepare("memory", "benchmarks.bench_raster:memory_case", renderer="cgkit_case", **kw)
-    mem_c = cg.call("memory")
-    cg.drop("memory")
-    gl.prepare("memory", "benchmarks.bench_raster:memory_case", renderer="gl_case", **kw)
-    mem_g = gl.call("memory")
-    gl.drop("memory")
+    mems = []
+    for runner in (cg, gl):
+        runner.prepare("memory", "benchmarks.bench_raster:memory_case")
+        mems.append(runner.call("memory"))
+        for key in ("memory", "summary", "render"):
+            runner.drop(key)
+        runner.prepare("free", "benchmarks.bench_raster:free_case")
+    mem_c, mem_g = mems
     n_faces = len(build_scene(scene)[1])
     # OpenGL's renderbuffers (RGBA32F color + 32-bit depth per sample, plus the resolve
     # target with MSAA) are allocated when the row is prepared, so its peak rise omits them.
