@@ -68,13 +68,13 @@ def msaa_write_kernel(id_buf, lo, hi, offsets, sfx, sfy, frag_pix, frag_rec, fra
                 m += 1
 
 
-@jit
+@jit(inline="always")
 def _screen_of_clip(x, y, z, w, hw, hh):
     iw = 1.0 / w
     return (x * iw + 1.0) * hw, (y * iw + 1.0) * hh, 0.5 - 0.5 * z * iw, iw
 
 
-@jit
+@jit(inline="always")
 def _fragment(i, t, px, py, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map, hw, hh, want_derivs,
               bary, depth, face, bdx, bdy):
     """Fragment ``i`` of record ``t`` at screen point (px, py): see :func:`fragment_kernel`."""

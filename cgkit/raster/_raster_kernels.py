@@ -18,7 +18,7 @@ from .._numba import jit, pjit, prange
 from ._setup_kernels import SUBPIXEL, SUBPIXEL_BITS
 
 
-@jit
+@jit(inline="always")
 def _pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax):
     """Pixels that may hold a covered sample of record ``t`` (clamped to the screen)."""
     x0 = np.int64(rec_xy[t, 0])
@@ -85,7 +85,7 @@ def bin_fill_kernel(rec_face, rec_xy, order, width, height, ts, ntx, oxmin, oxma
                     pos[c, k] += 1
 
 
-@jit
+@jit(inline="always")
 def _owned(a, b):
     """Top-left rule (y up): the edge owns its samples if its inward normal (a, b)
     points to +x, or it is horizontal with the interior below (b < 0).

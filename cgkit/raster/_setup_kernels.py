@@ -98,7 +98,7 @@ def vertex_kernel(clip, width, height, gx, gy, vscr, vfix, vcode):
             vfix[i, 1] = 0
 
 
-@jit
+@jit(inline="always")
 def _plane_distance(p, x, y, z, w, gx, gy):
     if p == NEAR:
         return w - z
@@ -115,7 +115,7 @@ def _plane_distance(p, x, y, z, w, gx, gy):
     return gy * w + y
 
 
-@jit
+@jit(inline="always")
 def _triangle_setup(x0, y0, x1, y1, x2, y2, d0, d1, d2, width, height, cull):
     """Area sign, culling and screen reject of a snapped triangle.
 
@@ -136,7 +136,7 @@ def _triangle_setup(x0, y0, x1, y1, x2, y2, d0, d1, d2, width, height, cull):
     return 1 if area > 0 else 2
 
 
-@jit
+@jit(inline="always")
 def _write_record(t, face, mapcode, x0, y0, x1, y1, x2, y2, d0, d1, d2, fx0, fy0, fx1, fy1, fx2, fy2,
                   rec_face, rec_map, rec_xy, rec_plane):
     """Write record ``t``: snapped vertices and the depth plane.
