@@ -85,6 +85,36 @@ def bin_fill_kernel(rec_face, rec_xy, order, width, height, ts, ntx, oxmin, oxma
                     pos[c, k] += 1
 
 
+@pjit
+def bin_fill_faces_kernel(rec_face, rec_xy, nf, clip_faces, piece_off, width, height, ts, ntx,
+                          oxmin, oxmax, oymin, oymax, pos, bins):
+    """Fill pass matching the count fused into the setup's ``face_kernel``: the same
+    face chunks, each face's slot or its clipped pieces, in draw order."""
+    nchunks = pos.shape[0]
+    for c in prange(nchunks):
+        for f in range(c * nf // nchunks, (c + 1) * nf // nchunks):
+            if rec_face[f] >= 0:
+                t0 = f
+                t1 = f + 1
+            elif clip_faces.shape[0] > 0:
+                i = np.searchsorted(clip_faces, f)
+                if i >= clip_faces.shape[0] or clip_faces[i] != f:
+                    continue
+                t0 = nf + piece_off[i]
+                t1 = nf + piece_off[i + 1]
+            else:
+                continue
+            for t in range(t0, t1):
+                px0, px1, py0, py1 = _pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
+                if px0 > px1 or py0 > py1:
+                    continue
+                for ty in range(py0 // ts, py1 // ts + 1):
+                    for tx in range(px0 // ts, px1 // ts + 1):
+                        k = ty * ntx + tx
+                        bins[pos[c, k]] = t
+                        pos[c, k] += 1
+
+
 @jit(inline="always")
 def _owned(a, b):
     """Top-left rule (y up): the edge owns its samples if its inward normal (a, b)

@@ -290,47 +290,84 @@ def clip_count_kernel(clip_faces, faces, clip, vcode, width, height, cull, clipm
                                dummy_i, dummy_i, dummy_xy, dummy_p, dummy_c, dummy_m)
 
 
+@jit(inline="always")
+def _count_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c):
+    """Add record ``t`` to ``counts[c, tile]`` of every tile its sample bounding box touches."""
+    lo_x = min(rec_xy[t, 0], min(rec_xy[t, 2], rec_xy[t, 4]))
+    hi_x = max(rec_xy[t, 0], max(rec_xy[t, 2], rec_xy[t, 4]))
+    lo_y = min(rec_xy[t, 1], min(rec_xy[t, 3], rec_xy[t, 5]))
+    hi_y = max(rec_xy[t, 1], max(rec_xy[t, 3], rec_xy[t, 5]))
+    px0 = max(-((oxmax - np.int64(lo_x)) // SUBPIXEL), 0)
+    px1 = min((np.int64(hi_x) - oxmin) // SUBPIXEL, width - 1)
+    py0 = max(-((oymax - np.int64(lo_y)) // SUBPIXEL), 0)
+    py1 = min((np.int64(hi_y) - oymin) // SUBPIXEL, height - 1)
+    if px0 > px1 or py0 > py1:
+        return
+    for ty in range(py0 // ts, py1 // ts + 1):
+        for tx in range(px0 // ts, px1 // ts + 1):
+            counts[c, ty * ntx + tx] += 1
+
+
 @pjit
 def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy, clip_faces, piece_off,
-                rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map):
+                rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map,
+                ts, ntx, oxmin, oxmax, oymin, oymax, counts):
     """One pass over all faces: face ``f`` writes record slot ``f`` (``rec_face[f] = -1``
     when it is rejected, culled, of zero area or clipped); the pieces of clipped
     face ``clip_faces[i]`` go to slots ``F + piece_off[i] ...`` and side entries
-    ``piece_off[i] ...``."""
+    ``piece_off[i] ...``.
+
+    Faces are split into ``counts.shape[0]`` contiguous chunks; each record
+    is also counted into ``counts[chunk, tile]`` for the tiles of size ``ts``
+    its sample bounding box touches (the binning count pass, fused here; pass
+    a (0, 0) ``counts`` to skip it).
+    """
     nf = faces.shape[0]
-    for f in prange(nf):
-        i0 = faces[f, 0]
-        i1 = faces[f, 1]
-        i2 = faces[f, 2]
-        c0 = vcode[i0]
-        c1 = vcode[i1]
-        c2 = vcode[i2]
-        rec_face[f] = -1
-        if (c0 & c1 & c2 & REJECT_MASK) != 0:
-            continue
-        planes = (c0 | c1 | c2) & clipmask
-        if planes != 0:
-            i = np.searchsorted(clip_faces, f)
-            k = piece_off[i]
-            _clip_face(f, faces, clip, planes, width, height, cull, gx, gy, True, nf + k, k,
-                       rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map)
-            continue
-        x0 = np.int64(vfix[i0, 0])
-        y0 = np.int64(vfix[i0, 1])
-        x1 = np.int64(vfix[i1, 0])
-        y1 = np.int64(vfix[i1, 1])
-        x2 = np.int64(vfix[i2, 0])
-        y2 = np.int64(vfix[i2, 1])
-        d0 = vscr[i0, 2]
-        d1 = vscr[i1, 2]
-        d2 = vscr[i2, 2]
-        r = _triangle_setup(x0, y0, x1, y1, x2, y2, d0, d1, d2, width, height, cull)
-        if r == 1:
-            _write_record(f, f, -1, x0, y0, x1, y1, x2, y2, d0, d1, d2, vscr[i0, 0], vscr[i0, 1],
-                          vscr[i1, 0], vscr[i1, 1], vscr[i2, 0], vscr[i2, 1], rec_face, rec_map, rec_xy, rec_plane)
-        elif r == 2:
-            _write_record(f, f, -2, x0, y0, x2, y2, x1, y1, d0, d2, d1, vscr[i0, 0], vscr[i0, 1],
-                          vscr[i2, 0], vscr[i2, 1], vscr[i1, 0], vscr[i1, 1], rec_face, rec_map, rec_xy, rec_plane)
+    nchunks = max(counts.shape[0], 1)
+    binning = counts.shape[0] > 0
+    for c in prange(nchunks):
+        for f in range(c * nf // nchunks, (c + 1) * nf // nchunks):
+            i0 = faces[f, 0]
+            i1 = faces[f, 1]
+            i2 = faces[f, 2]
+            c0 = vcode[i0]
+            c1 = vcode[i1]
+            c2 = vcode[i2]
+            rec_face[f] = -1
+            if (c0 & c1 & c2 & REJECT_MASK) != 0:
+                continue
+            planes = (c0 | c1 | c2) & clipmask
+            if planes != 0:
+                i = np.searchsorted(clip_faces, f)
+                k = piece_off[i]
+                n = _clip_face(f, faces, clip, planes, width, height, cull, gx, gy, True, nf + k, k,
+                               rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map)
+                if binning:
+                    for t in range(nf + k, nf + k + n):
+                        _count_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
+                continue
+            x0 = np.int64(vfix[i0, 0])
+            y0 = np.int64(vfix[i0, 1])
+            x1 = np.int64(vfix[i1, 0])
+            y1 = np.int64(vfix[i1, 1])
+            x2 = np.int64(vfix[i2, 0])
+            y2 = np.int64(vfix[i2, 1])
+            d0 = vscr[i0, 2]
+            d1 = vscr[i1, 2]
+            d2 = vscr[i2, 2]
+            r = _triangle_setup(x0, y0, x1, y1, x2, y2, d0, d1, d2, width, height, cull)
+            if r == 0:
+                continue
+            if r == 1:
+                _write_record(f, f, -1, x0, y0, x1, y1, x2, y2, d0, d1, d2, vscr[i0, 0], vscr[i0, 1],
+                              vscr[i1, 0], vscr[i1, 1], vscr[i2, 0], vscr[i2, 1], rec_face, rec_map, rec_xy,
+                              rec_plane)
+            else:
+                _write_record(f, f, -2, x0, y0, x2, y2, x1, y1, d0, d2, d1, vscr[i0, 0], vscr[i0, 1],
+                              vscr[i2, 0], vscr[i2, 1], vscr[i1, 0], vscr[i1, 1], rec_face, rec_map, rec_xy,
+                              rec_plane)
+            if binning:
+                _count_tiles(rec_xy, f, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
 
 
 @pjit

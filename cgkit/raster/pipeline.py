@@ -27,7 +27,7 @@ from .reconstruct import resolve
 from .samples import sample_pattern
 from .setup import MAX_RESOLUTION, triangle_setup
 from .shading import shade_draw
-from .visibility import painter_order, visibility_pass
+from .visibility import binning_for, painter_order, visibility_pass
 from . import _fragment_kernels as F
 from ._setup_kernels import transform_kernel
 
@@ -232,8 +232,9 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
     geoms, bases = [], []
     base = 0
     for d in draws:
+        binning = binning_for(d.faces.shape[0], offsets, tile_size) if visibility == "zbuffer" else None
         g = triangle_setup(d.clip_positions(), d.faces, w, h, cull_backfaces=d.cull_backfaces,
-                           clip_far=bool(clip_far))
+                           clip_far=bool(clip_far), binning=binning)
         if base + g.n_records >= 2**31 - 1:
             raise ValueError("`draws`: more than 2**31 - 2 triangles in total after clipping")
         order = painter_order(g) if visibility == "painter" else g.order

@@ -36,6 +36,12 @@ class Geometry:
     order : (T,) int32
         Records in draw order (face order; pieces of a clipped face in place
         of the face). Slots with ``rec_face == -1`` are empty and skipped.
+    clip_faces : (n,) int64
+        The faces that were clipped (sorted); their pieces start at slot
+        ``F + piece_off[i]``, ``piece_off`` (n + 1,) int64.
+    binning, bin_counts
+        The binning parameters and the count pass result ``(nchunks, tiles)``
+        when :func:`triangle_setup` was asked to bin, else None.
     """
 
     faces: np.ndarray
@@ -47,13 +53,17 @@ class Geometry:
     side_clip: np.ndarray
     side_map: np.ndarray
     order: np.ndarray
+    clip_faces: np.ndarray | None = None
+    piece_off: np.ndarray | None = None
+    binning: tuple | None = None
+    bin_counts: np.ndarray | None = None
 
     @property
     def n_records(self) -> int:
         return int(self.rec_face.shape[0])
 
 
-def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far=False):
+def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far=False, binning=None):
     """Trivial reject, clip, divide, viewport and snap a batch of triangles.
 
     Parameters
@@ -69,6 +79,10 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
     clip_far : bool
         Clip against the far plane (z_ndc >= -1). Without it, fragments behind
         the far plane still fail the depth test against the clear depth 1.0.
+    binning : tuple, optional
+        ``(tile_size, (oxmin, oxmax, oymin, oymax), nchunks)``: also run the
+        binning count pass (fused into the setup pass) for tiles of that size
+        and sample offsets in 1/256 px; the visibility pass then only fills.
 
     Returns
     -------
@@ -117,13 +131,23 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
     rec_plane = np.empty((t, 3))
     side_clip = np.empty((k, 3, 4))
     side_map = np.empty((k, 3, 3))
+    if binning is not None:
+        ts, lims, nchunks = binning
+        ntx = -(-width // ts)
+        bin_counts = np.zeros((nchunks, ntx * -(-height // ts)), np.int64)
+    else:
+        ts, lims, ntx = 1, (0, 0, 0, 0), 1
+        bin_counts = np.zeros((0, 0), np.int64)
     if nf:
         K.face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy, clip_faces,
-                      piece_off, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map)
+                      piece_off, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map,
+                      ts, ntx, *lims, bin_counts)
     # draw order: each clipped face's pieces right after its (empty) slot
     if k:
         order = np.insert(np.arange(nf, dtype=np.int32), np.repeat(clip_faces + 1, counts),
                           np.arange(nf, t, dtype=np.int32))
     else:
         order = np.arange(nf, dtype=np.int32)
-    return Geometry(faces, vscr, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map, order)
+    return Geometry(faces, vscr, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map, order,
+                    clip_faces, piece_off, binning if binning is not None else None,
+                    bin_counts if binning is not None else None)

@@ -24,6 +24,22 @@ def tile_size_for(samples):
     return 64 if samples == 1 else 32 if samples <= 4 else 16
 
 
+def chunks_for(n):
+    """Number of contiguous triangle chunks of the binning passes (deterministic in n)."""
+    return int(max(1, min(4 * num_threads(), n // 4096 + 1)))
+
+
+def sample_limits(offsets):
+    """``(oxmin, oxmax, oymin, oymax)`` of the sample offsets in 1/256 px."""
+    q = np.round(np.asarray(offsets) * SUBPIXEL).astype(np.int64)
+    return (int(q[:, 0].min()), int(q[:, 0].max()), int(q[:, 1].min()), int(q[:, 1].max()))
+
+
+def binning_for(n_faces, offsets, tile_size=None):
+    """The ``binning`` argument of :func:`triangle_setup` matching :func:`visibility_pass`."""
+    return (tile_size or tile_size_for(offsets.shape[0]), sample_limits(offsets), chunks_for(n_faces))
+
+
 def _balanced_order(costs, threads):
     """Tile order that deals tiles (sorted by cost) to equal contiguous blocks like a snake draft,
     so numba's static split of the parallel loop gives each thread a similar load."""
@@ -84,10 +100,14 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     soy = np.round(offsets[:, 1] * SUBPIXEL).astype(np.int64)
     sfx = np.ascontiguousarray(offsets[:, 0], dtype=np.float64)
     sfy = np.ascontiguousarray(offsets[:, 1], dtype=np.float64)
-    lims = (int(sox.min()), int(sox.max()), int(soy.min()), int(soy.max()))
-    nchunks = int(max(1, min(4 * num_threads(), order.shape[0] // 4096 + 1)))
-    counts = np.zeros((nchunks, ntiles), np.int64)
-    R.bin_count_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, ts, ntx, *lims, counts)
+    lims = sample_limits(offsets)
+    fused = (mode == "zbuffer" and order is geometry.order
+             and geometry.binning == (ts, lims, chunks_for(geometry.faces.shape[0])))
+    if fused:  # the count pass ran inside the setup pass
+        counts = geometry.bin_counts
+    else:
+        counts = np.zeros((chunks_for(order.shape[0]), ntiles), np.int64)
+        R.bin_count_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, ts, ntx, *lims, counts)
     per_tile = counts.sum(axis=0)
     tile_start = np.zeros(ntiles + 1, np.int64)
     np.cumsum(per_tile, out=tile_start[1:])
@@ -95,7 +115,11 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     pos = (np.cumsum(counts, axis=0) - counts) + tile_start[:-1][None, :]
     pos = np.ascontiguousarray(pos)
     bins = np.empty(int(tile_start[-1]), np.int32)
-    R.bin_fill_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, ts, ntx, *lims, pos, bins)
+    if fused:
+        R.bin_fill_faces_kernel(geometry.rec_face, geometry.rec_xy, geometry.faces.shape[0], geometry.clip_faces,
+                                geometry.piece_off, w, h, ts, ntx, *lims, pos, bins)
+    else:
+        R.bin_fill_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, ts, ntx, *lims, pos, bins)
     tile_order = _balanced_order(per_tile, num_threads())
     R.raster_kernel(geometry.rec_xy, geometry.rec_plane, bins, tile_start, tile_order, w, h, ts, ntx,
                     sox, soy, sfx, sfy, _MODES[mode], bool(fresh), int(id_base), depth_buf, id_buf)
