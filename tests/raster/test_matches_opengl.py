@@ -133,29 +133,62 @@ def near_edge_mask(vertices, faces, mvp, width, height, eps, offsets=((0.5, 0.5)
     return mask
 
 
-def exact_depth(vertices, faces, mvp, width, height, owner):
-    """Depth of triangle ``owner[y, x]`` at each pixel center, from its unsnapped projection.
+def _pixel_barycentrics(vertices, faces, mvp, width, height, owner):
+    """Exact barycentrics at the centers of the pixels owned by ``owner[y, x] >= 0``.
 
-    Over a triangle ``z_ndc`` is an affine function of the screen position, so
-    the depth plane through the three projected vertices is exact. NaN where
-    ``owner < 0`` or the owner has a vertex with ``w <= 0`` (its projection is
-    not a triangle).
+    From the unsnapped projection, in float64. Pixels whose owner has a
+    vertex with ``w <= 0`` are left out (its projection is not a triangle).
+
+    Returns
+    -------
+    yy, xx : (M,) pixel indices
+    tri : (M, 3) vertex indices of the owners
+    screen : (M, 3) screen-space (linear) barycentrics
+    persp : (M, 3) perspective-correct barycentrics ``(l_i / w_i) / sum_j (l_j / w_j)``
+    ndc_depth : (N,) per-vertex depth ``(1 - z_ndc) / 2``
     """
     clip = np.c_[np.asarray(vertices, float), np.ones(len(vertices))] @ np.asarray(mvp).T
     w = clip[:, 3]
-    scr = np.c_[(clip[:, 0] / w + 1) * width / 2, (clip[:, 1] / w + 1) * height / 2, (1 - clip[:, 2] / w) / 2]
-    out = np.full(owner.shape, np.nan)
+    sx, sy = (clip[:, 0] / w + 1) * width / 2, (clip[:, 1] / w + 1) * height / 2
     yy, xx = np.nonzero(owner >= 0)
     tri = np.asarray(faces)[owner[yy, xx]]
     ok = (w[tri] > 0).all(axis=1)
-    yy, xx, p = yy[ok], xx[ok], scr[tri[ok]]
+    yy, xx, tri = yy[ok], xx[ok], tri[ok]
+    x, y = sx[tri], sy[tri]
     cx, cy = xx + 0.5, yy + 0.5
 
     def edge(a, b):
-        return (p[:, b, 0] - p[:, a, 0]) * (cy - p[:, a, 1]) - (p[:, b, 1] - p[:, a, 1]) * (cx - p[:, a, 0])
+        return (x[:, b] - x[:, a]) * (cy - y[:, a]) - (y[:, b] - y[:, a]) * (cx - x[:, a])
 
-    l0, l1, l2 = edge(1, 2), edge(2, 0), edge(0, 1)
-    out[yy, xx] = (l0 * p[:, 0, 2] + l1 * p[:, 1, 2] + l2 * p[:, 2, 2]) / (l0 + l1 + l2)
+    screen = np.stack([edge(1, 2), edge(2, 0), edge(0, 1)], axis=1)
+    screen /= screen.sum(axis=1, keepdims=True)
+    persp = screen / w[tri]
+    persp /= persp.sum(axis=1, keepdims=True)
+    return yy, xx, tri, screen, persp, (1 - clip[:, 2] / w) / 2
+
+
+def exact_depth(vertices, faces, mvp, width, height, owner):
+    """Depth of triangle ``owner[y, x]`` at each pixel center (NaN where unknown).
+
+    Over a triangle ``z_ndc`` is affine in the screen position, so the
+    screen-linear interpolation of the unsnapped vertices' depths is exact.
+    """
+    yy, xx, tri, screen, _, d = _pixel_barycentrics(vertices, faces, mvp, width, height, owner)
+    out = np.full(owner.shape, np.nan)
+    out[yy, xx] = (screen * d[tri]).sum(axis=1)
+    return out
+
+
+def exact_shade(vertices, faces, normals, eye, mvp, width, height, owner):
+    """The 'shaded' color of triangle ``owner[y, x]`` at each pixel center, in float64 (NaN where unknown)."""
+    yy, xx, tri, _, b, _ = _pixel_barycentrics(vertices, faces, mvp, width, height, owner)
+    n = (b[:, :, None] * np.asarray(normals)[tri]).sum(axis=1)
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    p = (b[:, :, None] * np.asarray(vertices)[tri]).sum(axis=1)
+    to_eye = np.asarray(eye) - p
+    d = np.maximum((n * to_eye).sum(axis=1) / np.linalg.norm(to_eye, axis=1), 0.0)
+    out = np.full(owner.shape, np.nan)
+    out[yy, xx] = 0.1 + 0.7 * d + 0.2 * d ** 32
     return out
 
 
@@ -291,20 +324,27 @@ def test_triangle_ownership_matches_opengl(gl, name):
     assert not differ.any(), f"{differ.sum()} pixels owned differently, first at {np.argwhere(differ)[:5]}"
 
 
+def _three_way(ours, theirs, exact, mask, tol, what):
+    """Assert cgkit and OpenGL agree to ``tol`` on ``mask``; name the one that leaves ``exact``."""
+    known = mask & np.isfinite(exact)
+    assert known.sum() > 0.9 * mask.sum()
+    diff = np.abs(ours - theirs)[mask]
+    ours_err, theirs_err = (np.abs(b - exact)[known].max() for b in (ours, theirs))
+    detail = (f"{what}: max cgkit-OpenGL difference {diff.max():.3g} ({(diff > tol).sum()} of {mask.sum()} "
+              f"pixels over {tol:g}); against the exact float64 value: cgkit {ours_err:.3g}, OpenGL {theirs_err:.3g}")
+    assert diff.max() <= tol, detail
+    assert theirs_err <= tol, detail  # the peer itself is exact to the tolerance
+    assert ours_err <= tol, detail
+
+
 @pytest.mark.parametrize("name", ALL)
 def test_depth_matches_opengl(gl, name):
     case, fb, gl_ids, gl_depth, _, gl_depth_shaded, near = renders(gl, name)
     both = (fb.triangle_id >= 0) & (gl_ids >= 0) & ~near
     assert both.sum() > 100
-    err = np.abs(fb.depth.astype(np.float64) - gl_depth)[both]
-    if err.max() > DEPTH_TOL:  # say which renderer leaves the exact depth plane
-        exact = exact_depth(case["vertices"], case["faces"], case["camera"].model_view_projection(),
-                            case["width"], case["height"], np.where(fb.triangle_id == gl_ids, gl_ids, -1))
-        known = both & np.isfinite(exact)
-        ours, theirs = (np.abs(b.astype(np.float64) - exact)[known].max() for b in (fb.depth, gl_depth))
-        pytest.fail(f"max depth difference {err.max():.3g} at {(err > DEPTH_TOL).sum()} of {both.sum()} "
-                    f"pixels; against the exact depth of the unsnapped triangle: cgkit {ours:.3g}, "
-                    f"OpenGL {theirs:.3g}")
+    exact = exact_depth(case["vertices"], case["faces"], case["camera"].model_view_projection(),
+                        case["width"], case["height"], np.where(fb.triangle_id == gl_ids, gl_ids, -1))
+    _three_way(fb.depth.astype(np.float64), gl_depth.astype(np.float64), exact, both, DEPTH_TOL, "depth")
     # Empty pixels keep the clear depth 1.0 in both.
     empty = (fb.triangle_id < 0) & (gl_ids < 0)
     assert (fb.depth[empty] == 1.0).all() and (gl_depth[empty] == 1.0).all()
@@ -317,8 +357,13 @@ def test_shaded_color_matches_opengl(gl, name):
     case, fb, gl_ids, _, gl_color, _, near = renders(gl, name)
     both = (fb.triangle_id >= 0) & (gl_ids >= 0) & ~near
     assert fb.color.shape == gl_color.shape == (case["height"], case["width"], 3)
-    err = np.abs(fb.color.astype(np.float64) - gl_color)[both]
-    assert err.max() <= COLOR_TOL, f"max color difference {err.max():.3g}"
+    # Grey: the three channels are equal in both.
+    assert (fb.color == fb.color[..., :1]).all() and (gl_color == gl_color[..., :1]).all()
+    cam = case["camera"]
+    exact = exact_shade(case["vertices"], case["faces"], case["normals"], cam.eye, cam.model_view_projection(),
+                        case["width"], case["height"], np.where(fb.triangle_id == gl_ids, gl_ids, -1))
+    _three_way(fb.color[..., 0].astype(np.float64), gl_color[..., 0].astype(np.float64), exact, both,
+               COLOR_TOL, "shaded color")
 
 
 @pytest.mark.parametrize("name", ["icosphere", "torus"])
