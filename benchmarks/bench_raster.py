@@ -326,10 +326,10 @@ def main(argv=None):
     try:
         for scene, res, samples in rows:
             run_row(cg, gl, table, scene, res, samples, repeats)
+            table.write(args.out)  # after every row: a long run that dies keeps what it measured
     finally:
         cg.close()
         gl.close()
-    table.write(args.out)
     if not quick and not args.no_compile:
         compile_times(args.out)
     return table
