@@ -13,6 +13,15 @@ from .._numba import jit, pjit, prange
 from ._setup_kernels import SUBPIXEL
 
 
+@jit(inline="always")
+def _first_occurrence(id_buf, y, x, s, t):
+    """True if sample ``s`` is the first of pixel (x, y) holding record ``t``."""
+    for r in range(s):
+        if id_buf[y, x, r] == t:
+            return False
+    return True
+
+
 @pjit
 def msaa_count_kernel(id_buf, lo, hi, counts):
     """``counts[y, x]``: distinct records in ``[lo, hi)`` among the pixel's samples."""
@@ -22,14 +31,7 @@ def msaa_count_kernel(id_buf, lo, hi, counts):
             c = 0
             for s in range(ns):
                 t = id_buf[y, x, s]
-                if t < lo or t >= hi:
-                    continue
-                first = True
-                for r in range(s):
-                    if id_buf[y, x, r] == t:
-                        first = False
-                        break
-                if first:
+                if t >= lo and t < hi and _first_occurrence(id_buf, y, x, s, t):
                     c += 1
             counts[y, x] = c
 
@@ -43,14 +45,7 @@ def msaa_write_kernel(id_buf, lo, hi, offsets, sfx, sfy, frag_pix, frag_rec, fra
             m = offsets[y * w + x]
             for s in range(ns):
                 t = id_buf[y, x, s]
-                if t < lo or t >= hi:
-                    continue
-                first = True
-                for r in range(s):
-                    if id_buf[y, x, r] == t:
-                        first = False
-                        break
-                if not first:
+                if t < lo or t >= hi or not _first_occurrence(id_buf, y, x, s, t):
                     continue
                 cnt = 0
                 sx = 0.0

@@ -36,20 +36,26 @@ def area_weighted_normals_kernel(vertices, faces, out):
             out[v, 2] /= n
 
 
+@jit(inline="always")
+def _interpolate3(values, faces, f, bary, i):
+    """``sum_j bary[i, j] * values[faces[f, j]]`` for (N, 3) ``values``."""
+    x = 0.0
+    y = 0.0
+    z = 0.0
+    for j in range(3):
+        v = faces[f, j]
+        b = bary[i, j]
+        x += b * values[v, 0]
+        y += b * values[v, 1]
+        z += b * values[v, 2]
+    return x, y, z
+
+
 @pjit
 def normal_color_kernel(normals, faces, face, bary, out):
     """``out = normalize(sum b_i n_i) * 0.5 + 0.5`` (0.5 where the normal is zero)."""
     for i in prange(face.shape[0]):
-        f = face[i]
-        nx = 0.0
-        ny = 0.0
-        nz = 0.0
-        for j in range(3):
-            v = faces[f, j]
-            b = bary[i, j]
-            nx += b * normals[v, 0]
-            ny += b * normals[v, 1]
-            nz += b * normals[v, 2]
+        nx, ny, nz = _interpolate3(normals, faces, face[i], bary, i)
         n = np.sqrt(nx * nx + ny * ny + nz * nz)
         s = 0.5 / n if n > 0.0 else 0.0
         out[i, 0] = nx * s + 0.5
@@ -66,18 +72,8 @@ def headlight_kernel(normals, positions, faces, face, bary, eye, out):
     ``c = 0.1 + 0.7 max(0, N.L) + 0.2 max(0, N.H)^32``.
     """
     for i in prange(face.shape[0]):
-        f = face[i]
-        nx = ny = nz = 0.0
-        px = py = pz = 0.0
-        for j in range(3):
-            v = faces[f, j]
-            b = bary[i, j]
-            nx += b * normals[v, 0]
-            ny += b * normals[v, 1]
-            nz += b * normals[v, 2]
-            px += b * positions[v, 0]
-            py += b * positions[v, 1]
-            pz += b * positions[v, 2]
+        nx, ny, nz = _interpolate3(normals, faces, face[i], bary, i)
+        px, py, pz = _interpolate3(positions, faces, face[i], bary, i)
         lx = eye[0] - px
         ly = eye[1] - py
         lz = eye[2] - pz

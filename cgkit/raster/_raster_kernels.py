@@ -15,32 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._numba import jit, pjit, prange
-from ._setup_kernels import SUBPIXEL, SUBPIXEL_BITS
-
-
-@jit(inline="always")
-def _pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax):
-    """Pixels that may hold a covered sample of record ``t`` (clamped to the screen)."""
-    x0 = np.int64(rec_xy[t, 0])
-    y0 = np.int64(rec_xy[t, 1])
-    x1 = np.int64(rec_xy[t, 2])
-    y1 = np.int64(rec_xy[t, 3])
-    x2 = np.int64(rec_xy[t, 4])
-    y2 = np.int64(rec_xy[t, 5])
-    lo_x = min(x0, min(x1, x2))
-    hi_x = max(x0, max(x1, x2))
-    lo_y = min(y0, min(y1, y2))
-    hi_y = max(y0, max(y1, y2))
-    # sample X = px * 256 + ox with ox in [oxmin, oxmax]
-    px0 = -((oxmax - lo_x) // SUBPIXEL)  # ceil((lo_x - oxmax) / 256)
-    px1 = (hi_x - oxmin) // SUBPIXEL
-    py0 = -((oymax - lo_y) // SUBPIXEL)
-    py1 = (hi_y - oymin) // SUBPIXEL
-    px0 = max(px0, 0)
-    py0 = max(py0, 0)
-    px1 = min(px1, width - 1)
-    py1 = min(py1, height - 1)
-    return px0, px1, py0, py1
+from ._setup_kernels import SUBPIXEL, SUBPIXEL_BITS, count_tiles, pixel_range
 
 
 @pjit
@@ -49,18 +24,23 @@ def bin_count_kernel(rec_face, rec_xy, order, width, height, ts, ntx, oxmin, oxm
     nchunks = counts.shape[0]
     n = order.shape[0]
     for c in prange(nchunks):
-        lo = c * n // nchunks
-        hi = (c + 1) * n // nchunks
-        for i in range(lo, hi):
+        for i in range(c * n // nchunks, (c + 1) * n // nchunks):
             t = order[i]
-            if rec_face[t] < 0:
-                continue
-            px0, px1, py0, py1 = _pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
-            if px0 > px1 or py0 > py1:
-                continue
-            for ty in range(py0 // ts, py1 // ts + 1):
-                for tx in range(px0 // ts, px1 // ts + 1):
-                    counts[c, ty * ntx + tx] += 1
+            if rec_face[t] >= 0:
+                count_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
+
+
+@jit(inline="always")
+def _fill_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c):
+    """Append record ``t`` to the bins of the tiles it touches, at ``pos[c, tile]``."""
+    px0, px1, py0, py1 = pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
+    if px0 > px1 or py0 > py1:
+        return
+    for ty in range(py0 // ts, py1 // ts + 1):
+        for tx in range(px0 // ts, px1 // ts + 1):
+            k = ty * ntx + tx
+            bins[pos[c, k]] = t
+            pos[c, k] += 1
 
 
 @pjit
@@ -69,20 +49,10 @@ def bin_fill_kernel(rec_face, rec_xy, order, width, height, ts, ntx, oxmin, oxma
     nchunks = pos.shape[0]
     n = order.shape[0]
     for c in prange(nchunks):
-        lo = c * n // nchunks
-        hi = (c + 1) * n // nchunks
-        for i in range(lo, hi):
+        for i in range(c * n // nchunks, (c + 1) * n // nchunks):
             t = order[i]
-            if rec_face[t] < 0:
-                continue
-            px0, px1, py0, py1 = _pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
-            if px0 > px1 or py0 > py1:
-                continue
-            for ty in range(py0 // ts, py1 // ts + 1):
-                for tx in range(px0 // ts, px1 // ts + 1):
-                    k = ty * ntx + tx
-                    bins[pos[c, k]] = t
-                    pos[c, k] += 1
+            if rec_face[t] >= 0:
+                _fill_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c)
 
 
 @pjit
@@ -105,14 +75,7 @@ def bin_fill_faces_kernel(rec_face, rec_xy, nf, clip_faces, piece_off, width, he
             else:
                 continue
             for t in range(t0, t1):
-                px0, px1, py0, py1 = _pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
-                if px0 > px1 or py0 > py1:
-                    continue
-                for ty in range(py0 // ts, py1 // ts + 1):
-                    for tx in range(px0 // ts, px1 // ts + 1):
-                        k = ty * ntx + tx
-                        bins[pos[c, k]] = t
-                        pos[c, k] += 1
+                _fill_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c)
 
 
 @jit(inline="always")

@@ -291,16 +291,25 @@ def clip_count_kernel(clip_faces, faces, clip, vcode, width, height, cull, clipm
 
 
 @jit(inline="always")
-def _count_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c):
+def pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax):
+    """Pixels that may hold a covered sample of record ``t`` (clamped to the screen).
+
+    A sample sits at ``X = px * 256 + ox`` with ``ox`` in ``[oxmin, oxmax]``."""
+    lo_x = np.int64(min(rec_xy[t, 0], min(rec_xy[t, 2], rec_xy[t, 4])))
+    hi_x = np.int64(max(rec_xy[t, 0], max(rec_xy[t, 2], rec_xy[t, 4])))
+    lo_y = np.int64(min(rec_xy[t, 1], min(rec_xy[t, 3], rec_xy[t, 5])))
+    hi_y = np.int64(max(rec_xy[t, 1], max(rec_xy[t, 3], rec_xy[t, 5])))
+    px0 = max(-((oxmax - lo_x) // SUBPIXEL), 0)  # ceil((lo_x - oxmax) / 256)
+    px1 = min((hi_x - oxmin) // SUBPIXEL, width - 1)
+    py0 = max(-((oymax - lo_y) // SUBPIXEL), 0)
+    py1 = min((hi_y - oymin) // SUBPIXEL, height - 1)
+    return px0, px1, py0, py1
+
+
+@jit(inline="always")
+def count_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c):
     """Add record ``t`` to ``counts[c, tile]`` of every tile its sample bounding box touches."""
-    lo_x = min(rec_xy[t, 0], min(rec_xy[t, 2], rec_xy[t, 4]))
-    hi_x = max(rec_xy[t, 0], max(rec_xy[t, 2], rec_xy[t, 4]))
-    lo_y = min(rec_xy[t, 1], min(rec_xy[t, 3], rec_xy[t, 5]))
-    hi_y = max(rec_xy[t, 1], max(rec_xy[t, 3], rec_xy[t, 5]))
-    px0 = max(-((oxmax - np.int64(lo_x)) // SUBPIXEL), 0)
-    px1 = min((np.int64(hi_x) - oxmin) // SUBPIXEL, width - 1)
-    py0 = max(-((oymax - np.int64(lo_y)) // SUBPIXEL), 0)
-    py1 = min((np.int64(hi_y) - oymin) // SUBPIXEL, height - 1)
+    px0, px1, py0, py1 = pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
     if px0 > px1 or py0 > py1:
         return
     for ty in range(py0 // ts, py1 // ts + 1):
@@ -344,7 +353,7 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
                                rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map)
                 if binning:
                     for t in range(nf + k, nf + k + n):
-                        _count_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
+                        count_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
                 continue
             x0 = np.int64(vfix[i0, 0])
             y0 = np.int64(vfix[i0, 1])
@@ -367,7 +376,7 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
                               vscr[i2, 0], vscr[i2, 1], vscr[i1, 0], vscr[i1, 1], rec_face, rec_map, rec_xy,
                               rec_plane)
             if binning:
-                _count_tiles(rec_xy, f, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
+                count_tiles(rec_xy, f, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
 
 
 @pjit

@@ -127,3 +127,19 @@ def test_deferred_shading_calls_each_fragment_function_once_with_visible_samples
     fb = render([DrawCall(clip, faces, fragment=frag)], width=16, height=16)
     assert calls == [int((fb.triangle_id >= 0).sum())]
     assert (fb.triangle_id[fb.triangle_id >= 0] == 9).all()
+
+
+def test_per_sample_draw_ids_with_several_draw_calls():
+    xy = np.array([[0.0, 0.0], [8.0, 0.0], [0.0, 8.0]])
+    a = DrawCall(clip_from_screen(xy, 8, 8, z=0.5), [[0, 1, 2]])
+    b = DrawCall(clip_from_screen(8 - xy, 8, 8, z=0.5), [[0, 1, 2]])
+    fb = render([a, b], width=8, height=8, samples=4)
+    assert fb.sample_draw_id.shape == (8, 8, 4)
+    covered = fb.sample_triangle_id >= 0
+    assert set(np.unique(fb.sample_draw_id[covered])) == {0, 1}
+    assert (fb.sample_draw_id[~covered] == -1).all()
+    # each draw's samples lie on its side of the diagonal x + y = 8
+    off = fb.sample_offsets
+    sx = np.arange(8)[None, :, None] + off[None, None, :, 0]
+    sy = np.arange(8)[:, None, None] + off[None, None, :, 1]
+    np.testing.assert_array_equal(fb.sample_draw_id[covered], (sx + sy > 8)[covered].astype(int))
