@@ -23,6 +23,8 @@ import math
 import numpy as np
 import pytest
 import trimesh
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from benchmarks._harness import ProcessRunner
 from cgkit.transform import Camera
@@ -134,54 +136,46 @@ def near_edge_mask(vertices, faces, mvp, width, height, eps, offsets=((0.5, 0.5)
 
 
 def _pixel_barycentrics(vertices, faces, mvp, width, height, owner):
-    """Exact barycentrics at the centers of the pixels owned by ``owner[y, x] >= 0``.
+    """Exact perspective-correct barycentrics at the centers of pixels owned by ``owner[y, x] >= 0``.
 
-    From the unsnapped projection, in float64. Pixels whose owner has a
-    vertex with ``w <= 0`` are left out (its projection is not a triangle).
+    In float64 and in homogeneous clip space, so owners with vertices behind
+    the camera need no clipping: the pixel center's ray is the set of clip
+    points ``(x_ndc w, y_ndc w, z, w)``; a point ``sum_i b_i v_i`` of the
+    triangle's span lies on it iff ``sum_i b_i (x_i - x_ndc w_i) = 0`` and
+    ``sum_i b_i (y_i - y_ndc w_i) = 0``, so ``b`` is the cross product of those
+    two coefficient rows, normalized to sum 1.
 
     Returns
     -------
     yy, xx : (M,) pixel indices
-    tri : (M, 3) vertex indices of the owners
-    screen : (M, 3) screen-space (linear) barycentrics
-    persp : (M, 3) perspective-correct barycentrics ``(l_i / w_i) / sum_j (l_j / w_j)``
-    ndc_depth : (N,) per-vertex depth ``(1 - z_ndc) / 2``
+    b : (M, 3) barycentrics with respect to the owner's vertices
+    clip : (M, 3, 4) the owner's clip-space vertices
+    tri : (M, 3) the owner's vertex indices
     """
     clip = np.c_[np.asarray(vertices, float), np.ones(len(vertices))] @ np.asarray(mvp).T
-    w = clip[:, 3]
-    sx, sy = (clip[:, 0] / w + 1) * width / 2, (clip[:, 1] / w + 1) * height / 2
     yy, xx = np.nonzero(owner >= 0)
     tri = np.asarray(faces)[owner[yy, xx]]
-    ok = (w[tri] > 0).all(axis=1)
-    yy, xx, tri = yy[ok], xx[ok], tri[ok]
-    x, y = sx[tri], sy[tri]
-    cx, cy = xx + 0.5, yy + 0.5
-
-    def edge(a, b):
-        return (x[:, b] - x[:, a]) * (cy - y[:, a]) - (y[:, b] - y[:, a]) * (cx - x[:, a])
-
-    screen = np.stack([edge(1, 2), edge(2, 0), edge(0, 1)], axis=1)
-    screen /= screen.sum(axis=1, keepdims=True)
-    persp = screen / w[tri]
-    persp /= persp.sum(axis=1, keepdims=True)
-    return yy, xx, tri, screen, persp, (1 - clip[:, 2] / w) / 2
+    c = clip[tri]
+    xn = (2 * (xx + 0.5) / width - 1)[:, None]
+    yn = (2 * (yy + 0.5) / height - 1)[:, None]
+    b = np.cross(c[:, :, 0] - xn * c[:, :, 3], c[:, :, 1] - yn * c[:, :, 3])
+    total = b.sum(axis=1, keepdims=True)
+    ok = np.abs(total[:, 0]) > 1e-300
+    b = b[ok] / total[ok]
+    return yy[ok], xx[ok], b, c[ok], tri[ok]
 
 
 def exact_depth(vertices, faces, mvp, width, height, owner):
-    """Depth of triangle ``owner[y, x]`` at each pixel center (NaN where unknown).
-
-    Over a triangle ``z_ndc`` is affine in the screen position, so the
-    screen-linear interpolation of the unsnapped vertices' depths is exact.
-    """
-    yy, xx, tri, screen, _, d = _pixel_barycentrics(vertices, faces, mvp, width, height, owner)
+    """Depth ``(1 - z_ndc) / 2`` of triangle ``owner[y, x]`` at each pixel center (NaN where unknown)."""
+    yy, xx, b, c, _ = _pixel_barycentrics(vertices, faces, mvp, width, height, owner)
     out = np.full(owner.shape, np.nan)
-    out[yy, xx] = (screen * d[tri]).sum(axis=1)
+    out[yy, xx] = (1 - (b * c[:, :, 2]).sum(axis=1) / (b * c[:, :, 3]).sum(axis=1)) / 2
     return out
 
 
 def exact_shade(vertices, faces, normals, eye, mvp, width, height, owner):
     """The 'shaded' color of triangle ``owner[y, x]`` at each pixel center, in float64 (NaN where unknown)."""
-    yy, xx, tri, _, b, _ = _pixel_barycentrics(vertices, faces, mvp, width, height, owner)
+    yy, xx, b, _, tri = _pixel_barycentrics(vertices, faces, mvp, width, height, owner)
     n = (b[:, :, None] * np.asarray(normals)[tri]).sum(axis=1)
     n /= np.linalg.norm(n, axis=1, keepdims=True)
     p = (b[:, :, None] * np.asarray(vertices)[tri]).sum(axis=1)
@@ -398,3 +392,28 @@ def test_msaa_coverage_and_color_match_opengl(gl, name):
     assert one_triangle.sum() > 100
     err = np.abs(fb.color.astype(np.float64) - gl_color)[one_triangle]
     assert err.max() <= COLOR_TOL, f"max resolved color difference {err.max():.3g}"
+
+
+@settings(deadline=None, max_examples=8, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(seed=st.integers(0, 2**32 - 1))
+def test_random_triangles_around_the_camera_match_opengl(gl, seed):
+    """Random triangles all around the eye (in front, crossing the near plane, behind it,
+    through w = 0): the same coverage away from edges and the same depth."""
+    from cgkit.raster import render_mesh
+
+    rng = np.random.default_rng(seed)
+    v = rng.uniform(-3.0, 3.0, size=(24, 3))
+    f = np.arange(24).reshape(8, 3)
+    w, h = 64, 48
+    cam = Camera(eye=(0.0, 0.0, 0.0), target=(0.0, 0.0, -1.0), aspect=w / h, near=0.2, far=8.0)
+    case = dict(vertices=v, faces=f, normals=None, camera=cam, width=w, height=h)
+    fb = render_mesh(v, f, cam, width=w, height=h, mode="depth")
+    gl_ids, gl_depth = gl_render(gl, case, mode="coverage")
+    mvp = cam.model_view_projection()
+    near = near_edge_mask(v, f, mvp, w, h, edge_eps())
+    differ = ((fb.triangle_id >= 0) != (gl_ids >= 0)) & ~near
+    assert not differ.any(), f"{differ.sum()} pixels differ in coverage, first at {np.argwhere(differ)[:5]}"
+    both = (fb.triangle_id >= 0) & (gl_ids >= 0) & ~near
+    exact = exact_depth(v, f, mvp, w, h, np.where(fb.triangle_id == gl_ids, gl_ids, -1))
+    if both.any():
+        _three_way(fb.depth.astype(np.float64), gl_depth.astype(np.float64), exact, both, DEPTH_TOL, "depth")
