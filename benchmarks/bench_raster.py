@@ -162,9 +162,15 @@ def memory_case():
     """Callable: bytes by which one more render of this worker's last prepared case raises its
     peak RSS (VmHWM reset first). The previous output stays alive, so the render cannot reuse
     its freed pages: the rise counts the new output arrays and every temporary."""
+    import ctypes
+
     run = _LAST["run"]
+    libc = ctypes.CDLL("libc.so.6")
 
     def measure():
+        # Hand free heap pages back to the kernel first, or the render would reuse them
+        # without raising the resident size and its temporaries would go uncounted.
+        libc.malloc_trim(0)
         with open("/proc/self/clear_refs", "w") as fh:
             fh.write("5")
         base = _read_status_kib("VmRSS")
