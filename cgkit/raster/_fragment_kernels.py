@@ -63,13 +63,13 @@ def msaa_write_kernel(id_buf, lo, hi, offsets, sfx, sfy, frag_pix, frag_rec, fra
                 m += 1
 
 
-@jit(inline="always")
+@jit
 def _screen_of_clip(x, y, z, w, hw, hh):
     iw = 1.0 / w
     return (x * iw + 1.0) * hw, (y * iw + 1.0) * hh, 0.5 - 0.5 * z * iw, iw
 
 
-@jit(inline="always")
+@jit
 def _fragment(i, t, px, py, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map, hw, hh, want_derivs,
               bary, depth, face, bdx, bdy):
     """Fragment ``i`` of record ``t`` at screen point (px, py): see :func:`fragment_kernel`."""
@@ -176,8 +176,10 @@ def fragment_kernel(frag_rec, frag_px, frag_py, rec_face, rec_map, rec_xy, faces
     hw = 0.5 * width
     hh = 0.5 * height
     for i in prange(frag_rec.shape[0]):
-        _fragment(i, frag_rec[i], frag_px[i], frag_py[i], rec_face, rec_map, rec_xy, faces, vscr, side_clip,
-                  side_map, hw, hh, want_derivs, bary, depth, face, bdx, bdy)
+        # not inline="always": numba 0.68 miscompiled this helper inlined into two kernels
+        # (NaN barycentrics depending on which kernel compiled first; a cold-cache test run showed it)
+        _fragment(np.int64(i), np.int64(frag_rec[i]), frag_px[i], frag_py[i], rec_face, rec_map, rec_xy, faces,
+                  vscr, side_clip, side_map, hw, hh, want_derivs, bary, depth, face, bdx, bdy)
 
 
 @pjit
@@ -202,8 +204,8 @@ def sample_fragments_kernel(id_buf, lo, hi, row_offsets, sfx, sfy, rec_face, rec
                     fs[m] = s
                     pos[m, 0] = px
                     pos[m, 1] = py
-                    _fragment(m, t - lo, px, py, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map,
-                              hw, hh, False, bary, depth, face, dummy, dummy)
+                    _fragment(np.int64(m), np.int64(t - lo), px, py, rec_face, rec_map, rec_xy, faces, vscr,
+                              side_clip, side_map, hw, hh, False, bary, depth, face, dummy, dummy)
                     m += 1
 
 

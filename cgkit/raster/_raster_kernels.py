@@ -27,7 +27,7 @@ def bin_count_kernel(rec_face, rec_xy, order, width, height, ts, ntx, oxmin, oxm
         for i in range(c * n // nchunks, (c + 1) * n // nchunks):
             t = order[i]
             if rec_face[t] >= 0:
-                count_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
+                count_tiles(rec_xy, np.int64(t), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
 
 
 @jit(inline="always")
@@ -52,7 +52,7 @@ def bin_fill_kernel(rec_face, rec_xy, order, width, height, ts, ntx, oxmin, oxma
         for i in range(c * n // nchunks, (c + 1) * n // nchunks):
             t = order[i]
             if rec_face[t] >= 0:
-                _fill_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c)
+                _fill_tiles(rec_xy, np.int64(t), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c)
 
 
 @pjit
@@ -75,7 +75,7 @@ def bin_fill_faces_kernel(rec_face, rec_xy, nf, clip_faces, piece_off, width, he
             else:
                 continue
             for t in range(t0, t1):
-                _fill_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c)
+                _fill_tiles(rec_xy, np.int64(t), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c)
 
 
 @jit(inline="always")

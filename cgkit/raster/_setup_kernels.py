@@ -353,7 +353,7 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
                                rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map)
                 if binning:
                     for t in range(nf + k, nf + k + n):
-                        count_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
+                        count_tiles(rec_xy, np.int64(t), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
                 continue
             x0 = np.int64(vfix[i0, 0])
             y0 = np.int64(vfix[i0, 1])
@@ -376,7 +376,7 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
                               vscr[i2, 0], vscr[i2, 1], vscr[i1, 0], vscr[i1, 1], rec_face, rec_map, rec_xy,
                               rec_plane)
             if binning:
-                count_tiles(rec_xy, f, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
+                count_tiles(rec_xy, np.int64(f), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
 
 
 @pjit

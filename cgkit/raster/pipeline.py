@@ -229,11 +229,12 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
     if not draws:
         depth_buf[:] = 1.0
         id_buf[:] = -1
+    clips = [d.clip_positions() for d in draws]  # validates every transform result before any rendering
     geoms, bases = [], []
     base = 0
-    for d in draws:
+    for d, clip in zip(draws, clips):
         binning = binning_for(d.faces.shape[0], offsets, tile_size) if visibility == "zbuffer" else None
-        g = triangle_setup(d.clip_positions(), d.faces, w, h, cull_backfaces=d.cull_backfaces,
+        g = triangle_setup(clip, d.faces, w, h, cull_backfaces=d.cull_backfaces,
                            clip_far=bool(clip_far), binning=binning)
         if base + g.n_records >= 2**31 - 1:
             raise ValueError("`draws`: more than 2**31 - 2 triangles in total after clipping")

@@ -1,5 +1,15 @@
 """Visibility pass (course: rasterization + z-buffer, or the painter's algorithm).
 
+Note: the course notes' ``inside(tri, x, y)`` tests ``P0Q x P0P1 > 0`` (and
+cyclically). With y up and counter-clockwise triangles (the conventions) the
+interior has ``P0P1 x P0Q > 0``, the opposite sign, so the notes' test as
+written accepts clockwise triangles only; and the strict ``> 0`` leaves
+samples on shared edges to no triangle (cracks). cgkit evaluates
+``E = P0P1 x P0Q`` exactly in integers and accepts ``E >= 0`` on the edges
+the top-left rule owns, ``E > 0`` on the others (test_fill_rule.py shows
+both). The notes also call supersampling "MSAA"; here SSAA shades every
+sample and MSAA shades once per pixel per triangle.
+
 Binning: every set-up triangle is listed in the bins of the screen tiles its
 sample bounding box touches (count pass, prefix sum, fill pass: exact sizes,
 draw order kept). Tiles are then rasterized in parallel, each into a

@@ -116,3 +116,20 @@ def test_random_quad_split_has_one_owner_per_sample(pts, snap):
     d2 = cross(xy[2] - xy[0], xy[3] - xy[0])
     if d1 * d2 > 0:  # 1 and 3 on opposite sides of the diagonal: a planar partition
         assert counts.max() <= 1
+
+
+def test_course_notes_inside_test_has_the_opposite_sign_and_cracks():
+    # the notes: inside iff P0Q x P0P1 > 0 (and cyclically); for a counter-clockwise triangle
+    # (y up) the centroid fails that test, while cgkit's edge functions P0P1 x P0Q are positive
+    def cross(u, v):
+        return u[0] * v[1] - u[1] * v[0]
+
+    p = np.array([[1.0, 1.0], [7.0, 1.0], [1.0, 7.0]])
+    q = p.mean(axis=0)
+    notes = [cross(q - p[i], p[(i + 1) % 3] - p[i]) > 0 for i in range(3)]
+    ours = [cross(p[(i + 1) % 3] - p[i], q - p[i]) > 0 for i in range(3)]
+    assert not any(notes) and all(ours)
+    # and a strict test drops the samples on the shared diagonal of a quad: cgkit gives them an owner
+    xy = np.array([[0.5, 0.5], [4.5, 0.5], [4.5, 4.5], [0.5, 4.5]])
+    counts = _counts(clip_from_screen(xy, 8, 8), [[0, 1, 2], [0, 2, 3]], 8, 8)[..., 0]
+    assert all(counts[k, k] == 1 for k in (1, 2, 3))  # centers (k + .5, k + .5) on the diagonal
