@@ -14,7 +14,9 @@ Rows: UV spheres of about 10k, 100k, 1M and 4M triangles and a soup of 1M small
 random triangles, at 512x512, 1920x1080 and 4096x4096, with one sample and
 with 4x multisampling. Targets (cgkit time / OpenGL time): at most 1.0 on every
 row and at most 0.5 for scenes of 1M triangles or more. Peak memory is the
-VmHWM rise during one render inside each worker. Kernel compile time is
+VmHWM rise during one more render inside each worker (heap trimmed first, the
+previous output still alive); OpenGL's renderbuffers, allocated when a row is
+prepared, are listed apart. Kernel compile time is
 measured apart, in fresh processes with an empty and with a warm
 ``NUMBA_CACHE_DIR``.
 
