@@ -1,0 +1,150 @@
+"""Visibility pass (course: rasterization + z-buffer, or the painter's algorithm).
+
+Note: the course notes' ``inside(tri, x, y)`` tests ``P0Q x P0P1 > 0`` (and
+cyclically). With y up and counter-clockwise triangles (the conventions) the
+interior has ``P0P1 x P0Q > 0``, the opposite sign, so the notes' test as
+written accepts clockwise triangles only; and the strict ``> 0`` leaves
+samples on shared edges to no triangle (cracks). cgkit evaluates
+``E = P0P1 x P0Q`` exactly in integers and accepts ``E >= 0`` on the edges
+the top-left rule owns, ``E > 0`` on the others (test_fill_rule.py shows
+both). The notes also call supersampling "MSAA"; here SSAA shades every
+sample and MSAA shades once per pixel per triangle.
+
+Binning: every set-up triangle is listed in the bins of the screen tiles its
+sample bounding box touches (count pass, prefix sum, fill pass: exact sizes,
+draw order kept). Tiles are then rasterized in parallel, each into a
+tile-local depth and id buffer.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._numba import num_threads
+from . import _raster_kernels as R
+from ._setup_kernels import SUBPIXEL
+
+__all__ = ["tile_size_for", "visibility_pass", "painter_order", "coverage_counts"]
+
+_MODES = {"zbuffer": 0, "painter": 1, "count": 2}
+
+
+def tile_size_for(samples):
+    """Default tile edge in pixels: tile-local buffers stay about 32K samples."""
+    return 64 if samples == 1 else 32 if samples <= 4 else 16
+
+
+def chunks_for(n):
+    """Number of contiguous triangle chunks of the binning passes (deterministic in n)."""
+    return int(max(1, min(4 * num_threads(), n // 4096 + 1)))
+
+
+def sample_limits(offsets):
+    """``(oxmin, oxmax, oymin, oymax)`` of the sample offsets in 1/256 px."""
+    q = np.round(np.asarray(offsets) * SUBPIXEL).astype(np.int64)
+    return (int(q[:, 0].min()), int(q[:, 0].max()), int(q[:, 1].min()), int(q[:, 1].max()))
+
+
+def binning_for(n_faces, offsets, tile_size=None):
+    """The ``binning`` argument of :func:`triangle_setup` matching :func:`visibility_pass`."""
+    return (tile_size or tile_size_for(offsets.shape[0]), sample_limits(offsets), chunks_for(n_faces))
+
+
+def _balanced_order(costs, threads):
+    """Tile order that deals tiles (sorted by cost) to equal contiguous blocks like a snake draft,
+    so numba's static split of the parallel loop gives each thread a similar load."""
+    n = costs.shape[0]
+    srt = np.argsort(-costs, kind="stable")
+    p = max(1, min(threads, n))
+    per = -(-n // p)
+    r = np.arange(n)
+    rnd, within = r // p, r % p
+    thread = np.where(rnd % 2 == 0, within, p - 1 - within)
+    slot = thread * per + rnd
+    out = np.full(p * per, -1, np.int64)
+    out[slot] = srt
+    return out[out >= 0]
+
+
+def painter_order(geometry):
+    """Record order for the painter's algorithm: far to near by centroid depth
+    (stable, so equal keys keep draw order); empty slots left out."""
+    valid = geometry.order[geometry.rec_face[geometry.order] >= 0]
+    xy = geometry.rec_xy[valid].astype(np.float64) / SUBPIXEL
+    cx = (xy[:, 0] + xy[:, 2] + xy[:, 4]) / 3.0
+    cy = (xy[:, 1] + xy[:, 3] + xy[:, 5]) / 3.0
+    p = geometry.rec_plane[valid]
+    key = p[:, 0] * cx + p[:, 1] * cy + p[:, 2]
+    return valid[np.argsort(-key, kind="stable")].astype(np.int32)
+
+
+def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mode="zbuffer", tile_size=None,
+                    fresh=False):
+    """Rasterize one draw call's records into the sample buffers (in place).
+
+    Parameters
+    ----------
+    geometry : Geometry
+    order : ndarray, shape (T,), int32
+        Records in the order they are drawn (``geometry.order`` for the z-buffer).
+    offsets : ndarray, shape (S, 2)
+        Sample offsets (multiples of 1/256).
+    depth_buf : ndarray, shape (H, W, S), float32
+    id_buf : ndarray, shape (H, W, S), int32
+        Receives ``id_base + record`` where a record wins a sample.
+    mode : {'zbuffer', 'painter', 'count'}
+        Strict ``less`` depth test; overwrite (painter's algorithm); or count
+        in ``id_buf`` the triangles covering each sample (no depth test: the
+        fill rule's one-owner property made visible).
+    fresh : bool
+        The buffers hold no earlier draw call: they are not read, and every
+        sample is written (clear values where nothing is drawn).
+    """
+    h, w, s = depth_buf.shape
+    if order.shape[0] == 0 and not fresh:
+        return
+    ts = tile_size or tile_size_for(s)
+    ntx, nty = -(-w // ts), -(-h // ts)
+    ntiles = ntx * nty
+    sox = np.round(offsets[:, 0] * SUBPIXEL).astype(np.int64)
+    soy = np.round(offsets[:, 1] * SUBPIXEL).astype(np.int64)
+    sfx = np.ascontiguousarray(offsets[:, 0], dtype=np.float64)
+    sfy = np.ascontiguousarray(offsets[:, 1], dtype=np.float64)
+    lims = sample_limits(offsets)
+    fused = (mode == "zbuffer" and order is geometry.order
+             and geometry.binning == (ts, lims, chunks_for(geometry.faces.shape[0])))
+    if fused:  # the count pass ran inside the setup pass
+        counts = geometry.bin_counts
+    else:
+        counts = np.zeros((chunks_for(order.shape[0]), ntiles), np.int64)
+        R.bin_count_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, ts, ntx, *lims, counts)
+    per_tile = counts.sum(axis=0)
+    tile_start = np.zeros(ntiles + 1, np.int64)
+    np.cumsum(per_tile, out=tile_start[1:])
+    # exclusive prefix sum in (tile, chunk) order: chunk c of tile k writes after chunks < c
+    pos = (np.cumsum(counts, axis=0) - counts) + tile_start[:-1][None, :]
+    pos = np.ascontiguousarray(pos)
+    bins = np.empty(int(tile_start[-1]), np.int32)
+    if fused:
+        R.bin_fill_faces_kernel(geometry.rec_face, geometry.rec_xy, geometry.faces.shape[0], geometry.clip_faces,
+                                geometry.piece_off, w, h, ts, ntx, *lims, pos, bins)
+    else:
+        R.bin_fill_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, ts, ntx, *lims, pos, bins)
+    tile_order = _balanced_order(per_tile, num_threads())
+    R.raster_kernel(geometry.rec_xy, geometry.rec_plane, bins, tile_start, tile_order, w, h, ts, ntx,
+                    sox, soy, sfx, sfy, _MODES[mode], bool(fresh), int(id_base), depth_buf, id_buf)
+
+
+def coverage_counts(geometry, offsets, width, height, *, tile_size=None):
+    """(H, W, S) int32: how many of the geometry's triangles cover each sample.
+
+    Uses the very kernel of the visibility pass without the depth test; with
+    the top-left rule a closed surface covers each sample inside its
+    silhouette exactly twice (once with back faces culled), a planar
+    partition exactly once.
+    """
+    s = offsets.shape[0]
+    depth_buf = np.ones((height, width, s), np.float32)
+    counts = np.zeros((height, width, s), np.int32)
+    visibility_pass(geometry, geometry.order, offsets, depth_buf, counts, 0, mode="count", tile_size=tile_size)
+    return counts
