@@ -25,17 +25,24 @@ def buffer_to_image(buffer):
 
     Parameters
     ----------
-    buffer : ndarray, shape (H, W) or (H, W, C)
-        Indexed ``[y, x]`` with y up.
+    buffer : array_like, shape (H, W, ...)
+        Indexed ``[y, x]`` with y up (row 0 at the bottom); trailing axes
+        (channels, samples) are kept.
 
     Returns
     -------
-    ndarray
+    ndarray, shape (H, W, ...)
         The same data with the top row first (a view, not a copy).
+
+    Examples
+    --------
+    >>> buffer_to_image([[0, 0], [1, 1]])
+    array([[1, 1],
+           [0, 0]])
     """
     a = np.asarray(buffer)
-    if a.ndim not in (2, 3):
-        raise ValueError(f"`buffer` must have shape (H, W) or (H, W, C); got {a.shape}")
+    if a.ndim < 2:
+        raise ValueError(f"`buffer` must have at least 2 dimensions (H, W, ...); got shape {a.shape}")
     return a[::-1]
 
 

@@ -13,17 +13,11 @@ import time
 import numpy as np
 
 
-def _srgb_encode(linear):
-    """Linear [0, 1] to sRGB-encoded 8-bit (the conventions' rule for 8-bit files)."""
-    c = np.clip(linear, 0.0, 1.0)
-    s = np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
-    return np.round(s * 255).astype(np.uint8)
-
-
 def main(argv=None):
     """Render and save; returns the Framebuffer."""
-    import imageio.v3 as iio
     import trimesh
+
+    from cgkit.image import save_image
 
     from cgkit.raster import render_mesh
     from cgkit.transform import Camera
@@ -43,7 +37,7 @@ def main(argv=None):
     fb = render_mesh(sphere.vertices, sphere.faces, cam, width=a.width, height=a.height, samples=a.samples,
                      mode=a.mode)
     dt = time.perf_counter() - t
-    iio.imwrite(a.output, _srgb_encode(fb.image()))  # top row first, as image files expect
+    save_image(a.output, fb.color)  # sRGB-encoded, top row first
     print(f"{len(sphere.faces)} triangles, {a.width}x{a.height}, {a.samples} spp: {dt * 1e3:.1f} ms -> {a.output}")
     return fb
 

@@ -10,7 +10,7 @@ Entry points: :func:`render` (several :class:`DrawCall` into one
 :func:`render_mesh` (a mesh with a default normal / depth / shaded look).
 """
 
-from .framebuffer import Framebuffer, top_row_first
+from .framebuffer import Framebuffer
 from .fragments import Fragments
 from .samples import PATTERNS, sample_pattern
 from .reconstruct import FILTERS, resolve
@@ -20,7 +20,7 @@ from .pipeline import DrawCall, rasterize, render
 from .mesh_render import MODES, render_mesh, vertex_normals
 
 __all__ = [
-    "Framebuffer", "top_row_first", "Fragments", "PATTERNS", "sample_pattern", "FILTERS", "resolve",
+    "Framebuffer", "Fragments", "PATTERNS", "sample_pattern", "FILTERS", "resolve",
     "Geometry", "triangle_setup", "visibility_pass", "coverage_counts", "DrawCall", "rasterize", "render",
     "MODES", "render_mesh", "vertex_normals",
 ]

@@ -6,33 +6,9 @@ import dataclasses
 
 import numpy as np
 
-__all__ = ["Framebuffer", "top_row_first"]
+from ..image import buffer_to_image
 
-
-def top_row_first(buffer):
-    """The one conversion from a y-up buffer to an image with the top row first.
-
-    Parameters
-    ----------
-    buffer : array_like, shape (H, W, ...)
-        A buffer indexed ``[y, x]`` in screen space (row 0 at the bottom).
-
-    Returns
-    -------
-    ndarray, shape (H, W, ...)
-        A new array, rows reversed: row 0 is the top of the picture, as image
-        files and image libraries expect.
-
-    Examples
-    --------
-    >>> top_row_first([[0, 0], [1, 1]])
-    array([[1, 1],
-           [0, 0]])
-    """
-    a = np.asarray(buffer)
-    if a.ndim < 2:
-        raise ValueError(f"`buffer` must have at least 2 dimensions (H, W, ...); got shape {a.shape}")
-    return np.ascontiguousarray(a[::-1])
+__all__ = ["Framebuffer"]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -41,7 +17,7 @@ class Framebuffer:
 
     All buffers are indexed ``[y, x]`` (``[y, x, s]`` per sample) in screen
     space: row 0 is the bottom row, pixel ``(x, y)`` is centered at
-    ``(x + 0.5, y + 0.5)``. Use :meth:`image` (or :func:`top_row_first`) to
+    ``(x + 0.5, y + 0.5)``. Use :meth:`image` (or :func:`cgkit.image.buffer_to_image`) to
     get a top-row-first picture.
 
     Attributes
@@ -110,7 +86,7 @@ class Framebuffer:
         return (self.sample_triangle_id >= 0).mean(axis=2)
 
     def image(self, buffer: str = "color") -> np.ndarray:
-        """A buffer as a top-row-first image (via :func:`top_row_first`).
+        """A buffer as a top-row-first image (via :func:`cgkit.image.buffer_to_image`).
 
         Parameters
         ----------
@@ -125,5 +101,5 @@ class Framebuffer:
         a = getattr(self, buffer)
         if a is None:
             raise ValueError(f"`buffer` {buffer!r} is not stored in this framebuffer")
-        return top_row_first(a)
+        return np.ascontiguousarray(buffer_to_image(a))
 

@@ -7,7 +7,7 @@ from hypothesis import given, settings, strategies as st
 from cgkit.raster import DrawCall, rasterize, render, triangle_setup
 from cgkit.transform import Camera
 
-from _raster_reference import clip_from_screen, raycast
+from tests.raster._raster_reference import clip_from_screen, raycast
 
 
 def _setup(clip, faces, w=16, h=16, **kw):

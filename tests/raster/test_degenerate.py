@@ -6,7 +6,7 @@ from hypothesis import given, settings, strategies as st
 
 from cgkit.raster import DrawCall, coverage_counts, rasterize, render, sample_pattern, triangle_setup
 
-from _raster_reference import clip_from_screen
+from tests.raster._raster_reference import clip_from_screen
 
 
 def _checked(fr):

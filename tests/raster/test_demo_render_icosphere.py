@@ -19,4 +19,6 @@ def test_demo_writes_a_png(tmp_path):
     img = iio.imread(out)
     assert img.shape == (24, 32, 3) and img.dtype == np.uint8
     assert img.max() > 200 and img[0, 0].max() == 0  # lit sphere on a black background
-    np.testing.assert_array_equal(img, mod._srgb_encode(fb.color[::-1]))
+    from cgkit.image import linear_to_srgb
+    expected = np.round(linear_to_srgb(fb.color[::-1]) * 255).astype(np.uint8)
+    np.testing.assert_array_equal(img, expected)

@@ -8,7 +8,7 @@ from hypothesis import given, settings, strategies as st
 from cgkit.raster import coverage_counts, sample_pattern, triangle_setup
 from cgkit.transform import Camera
 
-from _raster_reference import clip_from_screen
+from tests.raster._raster_reference import clip_from_screen
 
 
 def _counts(clip, faces, w, h, samples=1, cull=False, pattern="rotated"):

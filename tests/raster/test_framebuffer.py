@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
-from cgkit.raster import rasterize, top_row_first
+from cgkit.image import buffer_to_image
+from cgkit.raster import rasterize
 
-from _raster_reference import clip_from_screen
+from tests.raster._raster_reference import clip_from_screen
 
 
 def _fb(samples=1):
@@ -43,9 +44,9 @@ def test_framebuffer_is_frozen():
         fb.color = None
 
 
-def test_top_row_first_rejects_a_vector():
+def test_buffer_to_image_rejects_a_vector():
     with pytest.raises(ValueError, match="buffer"):
-        top_row_first(np.zeros(3))
+        buffer_to_image(np.zeros(3))
 
 
 def test_image_rejects_unknown_or_missing_buffers():

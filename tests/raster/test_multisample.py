@@ -5,7 +5,7 @@ import pytest
 
 from cgkit.raster import DrawCall, rasterize, render, resolve, sample_pattern
 
-from _raster_reference import clip_from_screen
+from tests.raster._raster_reference import clip_from_screen
 
 
 def test_sample_pattern_rotated_grid_is_rgss():

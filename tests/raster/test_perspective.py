@@ -6,7 +6,7 @@ import pytest
 from cgkit.raster import DrawCall, render
 from cgkit.transform import Camera
 
-from _raster_reference import pixel_rays
+from tests.raster._raster_reference import pixel_rays
 
 W, H = 48, 40
 CAM = Camera(eye=(0, 0, 0), target=(0, 0, -1), up=(0, 1, 0), fov_y=1.0, aspect=W / H, near=0.1, far=50.0)

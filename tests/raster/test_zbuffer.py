@@ -7,7 +7,7 @@ import pytest
 
 from cgkit.raster import DrawCall, rasterize, render
 
-from _raster_reference import clip_from_screen
+from tests.raster._raster_reference import clip_from_screen
 
 W = H = 32
 
