@@ -27,6 +27,25 @@ def _cmd_transforms(args) -> int:
     return 0
 
 
+def _cmd_render(args) -> int:
+    from .image import save_image
+    from .scene.builtin import builtin_scene, default_camera, render_scene
+
+    camera = default_camera(args.width, args.height, fov_y=np.radians(args.fov_y_deg))
+    objects = builtin_scene()
+    fb, timings = render_scene(objects, camera, width=args.width, height=args.height, samples=args.samples)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    save_image(out, fb.color)
+    n_tri = sum(o.mesh.n_faces for o in objects)
+    covered = float((fb.triangle_id >= 0).mean())
+    print(f"{len(objects)} objects, {n_tri} triangles, {args.width}x{args.height}, {args.samples} spp; "
+          f"setup {timings['setup'] * 1e3:.1f} ms, render {timings['render'] * 1e3:.1f} ms; "
+          f"{100 * covered:.1f}% of pixels covered")
+    print(f"wrote {out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="cgkit", description="cgkit: the GAMES101 course as a graphics toolkit")
     sub = p.add_subparsers(dest="command", required=True)
@@ -36,6 +55,13 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--height", type=int, default=240)
     t.add_argument("--angle-deg", type=float, default=35.0, help="model rotation about y, in degrees")
     t.set_defaults(func=_cmd_transforms)
+    r = sub.add_parser("render", help="render the built-in scene (ground, icosphere, torus, teapot) to a PNG")
+    r.add_argument("--out", default="out/render.png", help="PNG to write (default: %(default)s)")
+    r.add_argument("--width", type=int, default=640)
+    r.add_argument("--height", type=int, default=480)
+    r.add_argument("--samples", type=int, default=4, help="samples per pixel, a perfect square (1 = no MSAA)")
+    r.add_argument("--fov-y-deg", type=float, default=45.0, help="vertical field of view in degrees")
+    r.set_defaults(func=_cmd_render)
     return p
 
 
