@@ -1,0 +1,342 @@
+"""Per-cube logic of marching cubes: case, face deciders, interior test, triangles.
+
+Private numba helpers used by ``_mc_kernels``. Everything here works in the
+unit cube of one cell, on the eight corner values measured from the level
+(``s[c] = value - level``, corner numbering of ``_mc_tables``). A corner is
+positive when ``s >= 0``.
+
+Local vertex ids inside a cube: 0..11 are the edge vertices, 12 + c the vertex
+sitting exactly on corner c (when ``s[c] == 0``, every crossed edge at c puts
+its vertex there and they are merged into one), and 20 + m the m-th extra
+vertex of the cube (loop centres and tunnel rings).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._numba import jit
+from ._mc_tables import (CASE_AMBIGUOUS_FACES, CORNER_OFFSETS, EDGE_AXIS, EDGE_CORNERS, FACE_CORNERS,
+                         LOOP_CENTER, LOOP_COUNT, LOOP_EDGES, LOOP_LEN, LOOP_START, MAX_LOOPS)
+
+MAX_TRIS = 64
+MAX_EXTRA = 16
+EXTRA_BASE = 20
+
+# Module-level constants are frozen into the compiled code by numba (small
+# dtypes: numba only caches kernels whose global arrays are under 1 MB).
+_CORNER_OFFSETS = np.ascontiguousarray(CORNER_OFFSETS)
+_EDGE_CORNERS = np.ascontiguousarray(EDGE_CORNERS)
+_EDGE_AXIS = np.ascontiguousarray(EDGE_AXIS)
+_FACE_CORNERS = np.ascontiguousarray(FACE_CORNERS)
+_AMBIG = np.ascontiguousarray(CASE_AMBIGUOUS_FACES)
+_LOOP_COUNT = np.ascontiguousarray(LOOP_COUNT, dtype=np.int8)
+_LOOP_START = np.ascontiguousarray(LOOP_START, dtype=np.int8)
+_LOOP_LEN = np.ascontiguousarray(LOOP_LEN, dtype=np.int8)
+_LOOP_EDGES = np.ascontiguousarray(LOOP_EDGES, dtype=np.int8)
+_LOOP_CENTER = np.ascontiguousarray(LOOP_CENTER, dtype=np.int8)
+# Slice corners of the interior sweep along z, in cyclic order: (0,0),(1,0),(1,1),(0,1).
+_SLICE_BOTTOM = np.array([0, 1, 3, 2], dtype=np.int64)
+
+
+@jit
+def face_bits_kernel(case, s):
+    """Decider bits of the case's ambiguous faces (bit f = positive corners connected).
+
+    The rule compares the products of the two diagonals' values; a tie counts
+    as connected, which is what lowering the level by an infinitesimal (the
+    ``s >= 0`` tie rule) gives. Both cubes sharing a face compute the same
+    products of the same numbers, so they always agree.
+    """
+    mask = _AMBIG[case]
+    bits = 0
+    if mask == 0:
+        return 0
+    for f in range(6):
+        if (mask >> f) & 1:
+            q0, q1, q2, q3 = _FACE_CORNERS[f, 0], _FACE_CORNERS[f, 1], _FACE_CORNERS[f, 2], _FACE_CORNERS[f, 3]
+            d02 = s[q0] * s[q2]
+            d13 = s[q1] * s[q3]
+            if s[q0] >= 0.0:
+                conn = d02 >= d13
+            else:
+                conn = d13 >= d02
+            if conn:
+                bits |= 1 << f
+    return bits
+
+
+@jit
+def _find(parent, a):
+    while parent[a] != a:
+        parent[a] = parent[parent[a]]
+        a = parent[a]
+    return a
+
+
+@jit
+def _union(parent, a, b):
+    ra, rb = _find(parent, a), _find(parent, b)
+    if ra != rb:
+        if ra < rb:
+            parent[rb] = ra
+        else:
+            parent[ra] = rb
+
+
+@jit
+def _slice_unions(parent, base, c):
+    """Union the slice corners base+q (q = 0..3) that one sign region joins."""
+    for q in range(4):
+        r = (q + 1) % 4
+        if (c[q] >= 0.0) == (c[r] >= 0.0):
+            _union(parent, base + q, base + r)
+    p0, p1 = c[0] >= 0.0, c[1] >= 0.0
+    if p0 == (c[2] >= 0.0) and p1 == (c[3] >= 0.0) and p0 != p1:
+        d02, d13 = c[0] * c[2], c[1] * c[3]
+        pos_conn = d02 >= d13 if p0 else d13 >= d02
+        if pos_conn == p0:
+            _union(parent, base + 0, base + 2)
+        else:
+            _union(parent, base + 1, base + 3)
+
+
+@jit
+def interior_components_kernel(s, bits, comp):
+    """Connected components of the sign regions of the trilinear interpolant.
+
+    Sweeps planes z = t through the cell. Each plane carries a bilinear
+    function whose corners move linearly in t; its sign regions change only
+    where a corner changes sign or its saddle crosses the level (a root of
+    the quadratic det(t) = c0 c2 - c1 c3). Between those events the regions
+    are constant, and two regions of neighbouring intervals are one 3D
+    region when they share a slice corner of the same sign. Writes into
+    ``comp[c]`` a representative id per cube corner: two corners have the
+    same id exactly when the same (positive or negative) region of the cell
+    contains them. The face decider bits are unioned in as well, so ties on
+    a face resolve the way the surface resolves them.
+    """
+    b = np.empty(4)
+    u = np.empty(4)
+    for q in range(4):
+        b[q] = s[_SLICE_BOTTOM[q]]
+        u[q] = s[_SLICE_BOTTOM[q] + 4]
+    ev = np.empty(8)
+    ne = 0
+    for q in range(4):
+        if (b[q] >= 0.0) != (u[q] >= 0.0):
+            t = b[q] / (b[q] - u[q])
+            if 0.0 < t < 1.0:
+                ev[ne] = t
+                ne += 1
+    d = u - b
+    qa = d[0] * d[2] - d[1] * d[3]
+    qb = b[0] * d[2] + b[2] * d[0] - b[1] * d[3] - b[3] * d[1]
+    qc = b[0] * b[2] - b[1] * b[3]
+    if qa != 0.0:
+        disc = qb * qb - 4.0 * qa * qc
+        if disc >= 0.0:
+            r = np.sqrt(disc)
+            for t in ((-qb - r) / (2.0 * qa), (-qb + r) / (2.0 * qa)):
+                if 0.0 < t < 1.0:
+                    ev[ne] = t
+                    ne += 1
+    elif qb != 0.0:
+        t = -qc / qb
+        if 0.0 < t < 1.0:
+            ev[ne] = t
+            ne += 1
+    ev[:ne].sort()
+    # Samples: t = 0, the midpoint of every interval between events, t = 1.
+    ts = np.empty(ne + 3)
+    ts[0] = 0.0
+    prev = 0.0
+    for m in range(ne):
+        ts[m + 1] = 0.5 * (prev + ev[m])
+        prev = ev[m]
+    ts[ne + 1] = 0.5 * (prev + 1.0)
+    ts[ne + 2] = 1.0
+    ns = ne + 3
+    parent = np.arange(4 * ns)
+    c = np.empty(4)
+    cprev = np.empty(4)
+    for si in range(ns):
+        t = ts[si]
+        for q in range(4):
+            c[q] = (1.0 - t) * b[q] + t * u[q]
+        _slice_unions(parent, 4 * si, c)
+        if si > 0:
+            for q in range(4):
+                if (c[q] >= 0.0) == (cprev[q] >= 0.0):
+                    _union(parent, 4 * (si - 1) + q, 4 * si + q)
+        cprev[:] = c
+    node = np.empty(8, dtype=np.int64)
+    for q in range(4):
+        node[_SLICE_BOTTOM[q]] = q
+        node[_SLICE_BOTTOM[q] + 4] = 4 * (ns - 1) + q
+    for f in range(6):
+        q0, q1, q2, q3 = _FACE_CORNERS[f, 0], _FACE_CORNERS[f, 1], _FACE_CORNERS[f, 2], _FACE_CORNERS[f, 3]
+        p0, p1 = s[q0] >= 0.0, s[q1] >= 0.0
+        if p0 == (s[q2] >= 0.0) and p1 == (s[q3] >= 0.0) and p0 != p1:
+            if (((bits >> f) & 1) == 1) == p0:
+                _union(parent, node[q0], node[q2])
+            else:
+                _union(parent, node[q1], node[q3])
+    for cc in range(8):
+        comp[cc] = _find(parent, node[cc])
+
+
+@jit
+def tunnel_partners_kernel(idx, s, bits, partner):
+    """Pair the loops that bound one surface piece (a tube through the cell).
+
+    Each loop separates a positive region from a negative one; the surface
+    between one positive and one negative region of a ball is connected, so
+    loops with the same (positive region, negative region) pair belong to the
+    same piece. Two such loops are joined by a tube; a piece with three or
+    more loops (not seen in trilinear cells) keeps one disk per loop.
+    Returns the number of tubes.
+    """
+    nl = _LOOP_COUNT[idx]
+    for li in range(MAX_LOOPS):
+        partner[li] = -1
+    if nl < 2:
+        return 0
+    comp = np.empty(8, dtype=np.int64)
+    interior_components_kernel(s, bits, comp)
+    key_p = np.empty(MAX_LOOPS, dtype=np.int64)
+    key_n = np.empty(MAX_LOOPS, dtype=np.int64)
+    for li in range(nl):
+        e = _LOOP_EDGES[idx, _LOOP_START[idx, li]]
+        lo, hi = _EDGE_CORNERS[e, 0], _EDGE_CORNERS[e, 1]
+        if s[lo] >= 0.0:
+            key_p[li], key_n[li] = comp[lo], comp[hi]
+        else:
+            key_p[li], key_n[li] = comp[hi], comp[lo]
+    tubes = 0
+    for li in range(nl):
+        same = 0
+        other = -1
+        for lj in range(nl):
+            if lj != li and key_p[lj] == key_p[li] and key_n[lj] == key_n[li]:
+                same += 1
+                other = lj
+        if same == 1:
+            partner[li] = other
+            if other > li:
+                tubes += 1
+    return tubes
+
+
+@jit
+def local_positions_kernel(s, pos):
+    """Edge-vertex positions in the unit cell, ``pos[e] = lo + t * axis``."""
+    for e in range(12):
+        lo, hi = _EDGE_CORNERS[e, 0], _EDGE_CORNERS[e, 1]
+        a = _EDGE_AXIS[e]
+        for d in range(3):
+            pos[e, d] = _CORNER_OFFSETS[lo, d]
+        s0, s1 = s[lo], s[hi]
+        if (s0 >= 0.0) != (s1 >= 0.0):
+            pos[e, a] = s0 / (s0 - s1)
+
+
+@jit
+def canonical_kernel(s, e):
+    """Local vertex id of edge ``e``: 12 + corner when the vertex lies on that corner."""
+    lo, hi = _EDGE_CORNERS[e, 0], _EDGE_CORNERS[e, 1]
+    if s[lo] == 0.0:
+        return 12 + lo
+    if s[hi] == 0.0:
+        return 12 + hi
+    return e
+
+
+@jit
+def _emit(tris, nt, a, b, c):
+    tris[nt, 0], tris[nt, 1], tris[nt, 2] = a, b, c
+    return nt + 1
+
+
+@jit
+def cube_triangles_kernel(idx, partner, pos, tris, extra_pos):
+    """Triangles of one cell in local vertex ids (before merging on corners).
+
+    Disks: a fan from the loop's first vertex, or around a centre vertex when
+    the loop crosses a face twice. Tubes (``partner``): a ring of extra
+    vertices halfway between loop A and the centroid of loop B, a quad strip
+    from A to the ring and a zipper from the ring to B; every diagonal then
+    ends at a vertex private to this cell, so no edge is shared with a
+    neighbour's triangulation. Both loops keep their direction, which is
+    the boundary orientation of the tube as of a disk.
+
+    ``pos`` holds the 12 local edge-vertex positions; ``extra_pos`` receives
+    the extra vertices' local positions. Returns (n_triangles, n_extra).
+    """
+    nt = 0
+    nx = 0
+    nl = _LOOP_COUNT[idx]
+    for li in range(nl):
+        st, ln = _LOOP_START[idx, li], _LOOP_LEN[idx, li]
+        p = partner[li]
+        if p == -1:
+            if _LOOP_CENTER[idx, li] == 1:
+                cid = EXTRA_BASE + nx
+                for d in range(3):
+                    acc = 0.0
+                    for m in range(ln):
+                        acc += pos[_LOOP_EDGES[idx, st + m], d]
+                    extra_pos[nx, d] = acc / ln
+                nx += 1
+                for m in range(ln):
+                    nt = _emit(tris, nt, cid, _LOOP_EDGES[idx, st + m], _LOOP_EDGES[idx, st + (m + 1) % ln])
+            else:
+                e0 = _LOOP_EDGES[idx, st]
+                for m in range(1, ln - 1):
+                    nt = _emit(tris, nt, e0, _LOOP_EDGES[idx, st + m], _LOOP_EDGES[idx, st + m + 1])
+        elif p > li:
+            # Tube: A = loop li, B = loop p.
+            sb, lb = _LOOP_START[idx, p], _LOOP_LEN[idx, p]
+            cb = np.zeros(3)
+            for m in range(lb):
+                for d in range(3):
+                    cb[d] += pos[_LOOP_EDGES[idx, sb + m], d] / lb
+            ring0 = nx
+            for m in range(ln):
+                for d in range(3):
+                    extra_pos[nx, d] = 0.5 * (pos[_LOOP_EDGES[idx, st + m], d] + cb[d])
+                nx += 1
+            for m in range(ln):
+                a0, a1 = _LOOP_EDGES[idx, st + m], _LOOP_EDGES[idx, st + (m + 1) % ln]
+                r0, r1 = EXTRA_BASE + ring0 + m, EXTRA_BASE + ring0 + (m + 1) % ln
+                nt = _emit(tris, nt, a0, a1, r0)
+                nt = _emit(tris, nt, r1, r0, a1)
+            # Zipper between the ring (forward) and B reversed; start at B's
+            # vertex nearest ring vertex 0, advance along the shorter diagonal.
+            best, j0 = 1e300, 0
+            for m in range(lb):
+                dd = 0.0
+                for d in range(3):
+                    dd += (pos[_LOOP_EDGES[idx, sb + m], d] - extra_pos[ring0, d]) ** 2
+                if dd < best:
+                    best, j0 = dd, m
+            i, j = 0, 0
+            while i < ln or j < lb:
+                ri = ring0 + i % ln
+                bj = _LOOP_EDGES[idx, sb + (j0 - j) % lb]
+                bj1 = _LOOP_EDGES[idx, sb + (j0 - j - 1) % lb]
+                adv_ring = j >= lb
+                if i < ln and j < lb:
+                    ri1 = ring0 + (i + 1) % ln
+                    d_ring, d_b = 0.0, 0.0
+                    for d in range(3):
+                        d_ring += (extra_pos[ri1, d] - pos[bj, d]) ** 2
+                        d_b += (pos[bj1, d] - extra_pos[ri, d]) ** 2
+                    adv_ring = d_ring <= d_b
+                if adv_ring:
+                    nt = _emit(tris, nt, EXTRA_BASE + ri, EXTRA_BASE + ring0 + (i + 1) % ln, bj)
+                    i += 1
+                else:
+                    nt = _emit(tris, nt, bj1, bj, EXTRA_BASE + ri)
+                    j += 1
+    return nt, nx

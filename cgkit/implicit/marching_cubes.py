@@ -1,0 +1,186 @@
+"""Marching cubes: the level set of a regular grid of values as a triangle ``Mesh``."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._validate import as_scalar, as_vector, check_choice
+from ..mesh.mesh import Mesh
+from ._mc_kernels import count_kernel, emit_kernel, first_nonfinite_kernel
+from ._mc_refine import refine_crossings
+
+__all__ = ["marching_cubes"]
+
+_REFINE = ("bisection", "newton")
+
+
+def _as_values(values) -> np.ndarray:
+    try:
+        a = np.asarray(values)
+    except Exception as exc:
+        raise TypeError(f"`values` must be array-like of numbers; {exc}") from None
+    if a.dtype.kind not in "biuf":
+        raise TypeError(f"`values` must hold real numbers; got dtype {a.dtype}")
+    if a.ndim != 3:
+        raise ValueError(f"`values` must have shape (nx, ny, nz); got {a.shape}")
+    if a.dtype not in (np.float32, np.float64):
+        a = a.astype(np.float64)
+    a = np.ascontiguousarray(a)
+    if a.size:
+        bad = first_nonfinite_kernel(a.reshape(-1))
+        if bad >= 0:
+            at = tuple(int(x) for x in np.unravel_index(bad, a.shape))
+            raise ValueError(f"`values` must be finite; got {a.reshape(-1)[bad]} at index {at}")
+    return a
+
+
+def _as_spacing(spacing) -> np.ndarray:
+    sp = as_vector("spacing", spacing, 3)
+    if np.any(sp <= 0):
+        raise ValueError(f"`spacing` must be positive; got {tuple(float(x) for x in sp)}")
+    return sp
+
+
+def _unit_rows(g: np.ndarray, name: str) -> np.ndarray:
+    g = np.asarray(g, dtype=np.float64)
+    if g.ndim != 2 or g.shape[1] != 3:
+        raise ValueError(f"`{name}` must return shape (M, 3); got {g.shape}")
+    n = np.linalg.norm(g, axis=1, keepdims=True)
+    return np.where(n > 0, g / np.where(n > 0, n, 1.0), np.array([0.0, 0.0, 1.0]))
+
+
+def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0),
+                   gradient=None, function=None, refine=None) -> Mesh:
+    """Extract the iso-surface ``values == level`` as a watertight triangle mesh.
+
+    Parameters
+    ----------
+    values : array_like, shape (nx, ny, nz), float32 or float64
+        Grid samples; ``values[i, j, k]`` is the value at the world point
+        ``origin + (i, j, k) * spacing`` (x, y, z order: the first index is
+        x; scikit-image returns its vertices in index order, which is the
+        same thing here). Integer and boolean grids are converted to float64.
+    level : float
+        The iso-level. A level outside the value range gives an empty mesh.
+    spacing : array_like, shape (3,)
+        Positive grid step along x, y, z (anisotropic allowed).
+    origin : array_like, shape (3,)
+        World position of ``values[0, 0, 0]``.
+    gradient : callable, optional
+        ``gradient(points (M, 3)) -> (M, 3)``: the field's gradient, used for
+        the vertex normals instead of central differences on the grid.
+    function : callable, optional
+        ``function(points (M, 3)) -> (M,)``: the function sampled into
+        ``values``; needed by ``refine``.
+    refine : {None, 'bisection', 'newton'}
+        Move each edge vertex from the linear-interpolation point to the
+        root of ``function`` on its grid edge (bracketed by the two grid
+        values): plain bisection to 1e-9 of the edge length, or Newton's
+        method along the edge (derivative from ``gradient`` when given, else
+        a central difference of ``function``), kept inside the bracket by
+        bisection steps.
+
+    Returns
+    -------
+    Mesh
+        Float64 vertices with shared vertices (one per crossed grid edge),
+        int64 faces counter-clockwise seen from the side of larger values
+        (for an SDF, negative inside, that is outward), and unit ``normals``
+        along the field gradient. No crossing gives ``Mesh.empty()``-like
+        output (zero vertices and faces).
+
+    Raises
+    ------
+    ValueError
+        If ``values`` is not 3D or holds NaN/inf, ``spacing`` is not three
+        positive numbers, ``origin`` not three finite numbers, ``level`` is
+        not finite, ``refine`` is unknown or given without ``function``.
+    TypeError
+        If ``values`` is not numeric, or ``gradient``/``function`` are not
+        callable.
+
+    Notes
+    -----
+    Classification: a node is *positive* when ``value >= level``, a fixed
+    rule, so values exactly at the level are never ambiguous. An edge with
+    one positive and one negative end carries the vertex
+    ``p0 + t (p1 - p0)``, ``t = (level - v0) / (v1 - v0)``. When the
+    positive end sits exactly at the level, every crossed edge at that node
+    would put its vertex on the node; they are merged into one *node vertex*
+    and the triangles this makes degenerate (two equal corners) are dropped,
+    so there are no zero-area triangles and no duplicate vertices. Where the
+    at-level nodes pinch two sheets together (a double cone), the mesh stays
+    edge-manifold and closed but that node is a non-manifold vertex, as the
+    level set itself is.
+
+    Topology: ambiguous faces are resolved by the asymptotic decider (the
+    positive corners are connected when the product of their values,
+    measured from the level, is at least the negative diagonal's; the tie
+    goes to the positive side, like the tie rule above), which depends only
+    on the face's own values, so neighbouring cells agree and the surface is
+    watertight. Inside a cell, an interior test (a sweep of the trilinear
+    interpolant) finds loops of the contour that the interpolant joins
+    through the cell and connects them by a tube; other loops become disks,
+    fanned from a vertex or, when a loop crosses a face twice, around an
+    extra centre vertex (the mean of the loop). A closed level set strictly
+    inside the grid therefore gives a closed, oriented, edge-manifold mesh.
+    Surfaces reaching the grid border are open there.
+
+    Normals: central differences of ``values`` at the two edge ends
+    (one-sided at the border), interpolated with ``t`` and normalized; if
+    that vanishes, the edge direction toward the larger value. With
+    ``refine`` and no ``gradient`` they stay the grid normals at the linear
+    crossing. Centre and tube vertices are not refined.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> v = np.zeros((3, 3, 3)); v[1, 1, 1] = 1.0
+    >>> m = marching_cubes(v, level=0.5)
+    >>> m.n_vertices, m.n_faces
+    (6, 8)
+    """
+    a = _as_values(values)
+    lev = as_scalar("level", level)
+    sp = _as_spacing(spacing)
+    org = as_vector("origin", origin, 3)
+    if gradient is not None and not callable(gradient):
+        raise TypeError("`gradient` must be callable (M, 3) -> (M, 3)")
+    if function is not None and not callable(function):
+        raise TypeError("`function` must be callable (M, 3) -> (M,)")
+    if refine is not None:
+        check_choice("refine", refine, _REFINE)
+        if function is None:
+            raise ValueError("`function` is required when `refine` is given")
+    if min(a.shape) < 2:
+        return Mesh.empty()
+
+    nx, ny = a.shape[:2]
+    row_v = np.zeros((nx, ny), dtype=np.int64)
+    row_f = np.zeros((nx, ny), dtype=np.int64)
+    row_x = np.zeros((nx, ny), dtype=np.int64)
+    count_kernel(a, lev, row_v, row_f, row_x)
+    n_main, n_faces, n_extra = int(row_v.sum()), int(row_f.sum()), int(row_x.sum())
+    if n_faces == 0:
+        return Mesh.empty()
+    row_v, row_f, row_x = (_exclusive_prefix(r) for r in (row_v, row_f, row_x))
+    n_total = n_main + n_extra
+    verts = np.empty((n_total, 3))
+    normals = np.empty((n_total, 3))
+    faces = np.empty((n_faces, 3), dtype=np.int64)
+    codes = np.empty(n_main if refine is not None else 1, dtype=np.int64)
+    emit_kernel(a, lev, sp, org, row_v, row_f, row_x, n_main, verts, normals, faces, codes,
+                refine is not None)
+    if refine is not None:
+        refine_crossings(a, lev, sp, org, codes, verts[:n_main], function, gradient, refine)
+    if gradient is not None:
+        normals = _unit_rows(gradient(verts), "gradient")
+    return Mesh(verts, faces, normals=normals)
+
+
+def _exclusive_prefix(counts: np.ndarray) -> np.ndarray:
+    """Exclusive prefix sum over the rows in row-major order, same shape."""
+    flat = counts.reshape(-1)
+    out = np.zeros_like(flat)
+    np.cumsum(flat[:-1], out=out[1:])
+    return out.reshape(counts.shape)
