@@ -34,6 +34,7 @@ import math
 import numpy as np
 
 from .evaluate import evaluate, evaluate_blocks
+from ._sparse_kernels import vertex_codes_kernel
 from .marching_cubes import marching_cubes
 
 __all__ = ["SparseStats", "sparse_marching_cubes"]
@@ -148,11 +149,19 @@ def _mesh_packed(vals, offs, shape, B):
     faces = np.concatenate([p[2] + b for p, b in zip(parts, base)])
     if len(faces) == 0:
         return np.zeros((0, 3)), np.zeros((0, 3), np.int64)
-    ids = np.unique(faces)
-    _, first, inv = np.unique(key[ids], return_index=True, return_inverse=True)
+    used = np.zeros(len(key), bool)
+    used[faces.reshape(-1)] = True
+    ids = np.flatnonzero(used)
+    k = key[ids]
+    order = np.argsort(k, kind="stable")
+    ks = k[order]
+    new = np.empty(len(ks), bool)
+    new[:1] = True
+    new[1:] = ks[1:] != ks[:-1]
+    label = np.cumsum(new) - 1
     remap = np.full(len(key), -1, np.int64)
-    remap[ids] = inv
-    return pos[ids[first]], remap[faces]
+    remap[ids[order]] = label
+    return pos[ids[order[new]]], remap[faces]
 
 
 def _mesh_part(vals, offs, shape, B, framed):
@@ -178,87 +187,25 @@ def _mesh_part(vals, offs, shape, B, framed):
     f = np.asarray(mesh.faces)
     if len(f) == 0:
         return np.zeros((0, 3)), np.zeros(0, np.int64), np.zeros((0, 4), np.int64), np.zeros(0, np.int64)
-    codes, dup = _vertex_codes(packed, v)
-    # Decode (packed i, j, k, axis); axis 3 = vertex on a node, -1 = cell-centre vertex.
-    axis = codes[:, 3]
-    pi, j, k = codes[:, 0], codes[:, 1], codes[:, 2]
-    blk, li = pi // S, pi % S - (1 if framed else 0)
-    step = np.zeros((len(v), 3), np.int64)
-    step[np.arange(len(v)), np.clip(axis, 0, 2)] = (axis >= 0) & (axis < 3)
-    local = np.stack([li, j, k], 1)
-    g = offs[np.clip(blk, 0, nblk - 1)] + local
-    valid = np.all(local >= 0, axis=1) & np.all(local + step <= B, axis=1) \
-        & np.all(g + step <= shape - 1, axis=1)
-    centre = axis < 0
-    # A centre vertex belongs to its cell, which must be a cell of the block and of the grid.
-    valid &= ~centre | (np.all(local <= B - 1, axis=1) & np.all(g <= shape - 2, axis=1))
+    pos = np.empty((len(v), 3))
+    key = np.empty(len(v), np.int64)
+    flags = np.empty(len(v), np.uint8)
+    vertex_codes_kernel(packed, np.ascontiguousarray(v), np.ascontiguousarray(offs, dtype=np.int64), S,
+                        1 if framed else 0, B, np.asarray(shape, dtype=np.int64), pos, key, flags)
+    valid = (flags & 1).astype(bool)
     f = f[valid[f].all(1)]
-    used = np.zeros(len(v), bool)
-    used[f.reshape(-1)] = True
-    # Exact placement, with the dense path's arithmetic: i + t, t = s0 / (s0 - s1).
-    out = g.astype(np.float64)
-    e = np.flatnonzero(used & (axis >= 0) & (axis < 3))
-    if len(e):
-        v0 = packed[pi[e], j[e], k[e]].astype(np.float64)
-        v1 = packed[pi[e] + (axis[e] == 0), j[e] + (axis[e] == 1), k[e] + (axis[e] == 2)].astype(np.float64)
-        out[e, axis[e]] = g[e, axis[e]] + v0 / (v0 - v1)
-    for n in np.flatnonzero(used & centre):
-        out[n] = _centre_vertex(packed, codes[n, :3], v[n], g[n])
-    n0, n1, n2 = (int(x) for x in shape)
-    key = ((g[:, 0] * n1 + g[:, 1]) * n2 + g[:, 2]) * 4 + np.where(centre, 0, axis)
-    key = np.where(centre, -1 - np.arange(len(v)), key)
+    centre = np.flatnonzero(flags & 2)
+    if len(centre):
+        used = np.zeros(len(v), bool)
+        used[f.reshape(-1)] = True
+        for n in centre[used[centre]]:
+            cell = np.floor(v[n]).astype(np.int64)
+            pos[n] = _centre_vertex(packed, cell, v[n], pos[n])
+        key[centre] = -1 - centre  # centre vertices are never shared
+    blk = np.minimum(np.floor(v[:, 0]).astype(np.int64) // S, nblk - 1)
+    ambiguous = np.unique(blk[(flags & 4).astype(bool)])
     faces = np.column_stack([f, blk[f[:, 0]]])
-    return out, key, faces, np.unique(dup // S)
-
-
-def _rows(a):
-    """View the rows of a contiguous (n, 3) float64 array as single sortable items."""
-    a = np.ascontiguousarray(a, dtype=np.float64)
-    return a.view(np.dtype((np.void, 24))).reshape(-1)
-
-
-def _vertex_codes(packed, v):
-    """(i, j, k, axis) of each vertex of a marching-cubes output in index space, and the
-    packed x index of candidates sharing their position with another (ambiguous).
-
-    The candidates are the grid's crossed edges, placed with marching cubes'
-    own arithmetic (``i + t``, ``t = s0 / (s0 - s1)``), and its nodes exactly
-    at the level (axis 3). A vertex matching none is a cell-centre vertex
-    (axis -1, (i, j, k) its cell).
-    """
-    pos_list, code_list = [], []
-    for a in range(3):
-        lo = [slice(None)] * 3
-        hi = [slice(None)] * 3
-        lo[a], hi[a] = slice(0, -1), slice(1, None)
-        s0 = packed[tuple(lo)].astype(np.float64)
-        s1 = packed[tuple(hi)].astype(np.float64)
-        cross = ((s0 >= 0.0) != (s1 >= 0.0)) & (s0 != 0.0) & (s1 != 0.0)
-        idx = np.argwhere(cross)
-        t = s0[cross] / (s0[cross] - s1[cross])
-        pos = idx.astype(np.float64)
-        pos[:, a] = idx[:, a] + t
-        pos_list.append(pos)
-        code_list.append(np.column_stack([idx, np.full(len(idx), a)]))
-    nodes = np.argwhere(packed == 0.0)
-    pos_list.append(nodes.astype(np.float64))
-    code_list.append(np.column_stack([nodes, np.full(len(nodes), 3)]))
-    cand = _rows(np.concatenate(pos_list))
-    cand_codes = np.concatenate(code_list).astype(np.int64)
-    order = np.argsort(cand)
-    cand, cand_codes = cand[order], cand_codes[order]
-    q = _rows(v)
-    at = np.clip(np.searchsorted(cand, q), 0, max(len(cand) - 1, 0))
-    codes = np.empty((len(v), 4), np.int64)
-    codes[:, :3] = np.floor(v).astype(np.int64)
-    codes[:, 3] = -1
-    dup = np.zeros(0, np.int64)
-    if len(cand):
-        hit = cand[at] == q
-        codes[hit] = cand_codes[at[hit]]
-        same = np.flatnonzero(cand[1:] == cand[:-1])
-        dup = np.concatenate([cand_codes[same, 0], cand_codes[same + 1, 0]])
-    return codes, dup
+    return pos, key, faces, ambiguous
 
 
 def _centre_vertex(packed, cell, v_packed, g):
