@@ -58,7 +58,7 @@ def evaluate(sdf, points, *, method: str = "fused", dtype=None, chunk_size: int 
     out = np.empty(p.shape[0], dtype=dt)
     if p.shape[0] == 0:
         return out
-    if method == "numpy" or sdf.dim != 3:
+    if method == "numpy" or sdf.dim != 3 or not sdf.is_fusable:
         for s in range(0, p.shape[0], chunk):
             out[s:s + chunk] = sdf._np(np.asarray(p[s:s + chunk], dtype=np.float64))
         return out
@@ -116,7 +116,7 @@ def evaluate_grid(sdf, shape, *, origin=(0.0, 0.0, 0.0), spacing=1.0, method: st
     shp, o, sp = _grid_args(shape, origin, spacing)
     if sdf.dim != 3:
         raise ValueError("`sdf` must be a 3D SDF for grid evaluation")
-    if method == "numpy":
+    if method == "numpy" or not sdf.is_fusable:
         out = np.empty(shp, dtype=dt)
         yz = grid_points((1, shp[1], shp[2]), origin=o, spacing=sp)
         for i in range(shp[0]):
@@ -131,6 +131,12 @@ def evaluate_blocks(sdf, offsets, block_shape, *, origin, spacing, dtype=np.floa
 
     Internal helper of sparse meshing (inputs already validated).
     """
+    if not sdf.is_fusable:
+        out = np.empty((len(offsets), *block_shape), dtype=dtype)
+        for b, off in enumerate(np.asarray(offsets)):
+            out[b] = evaluate_grid(sdf, block_shape, origin=np.asarray(origin) + off * np.asarray(spacing),
+                                   spacing=spacing, method="numpy", dtype=dtype)
+        return out
     mod, consts = _codegen.fused(sdf)
     out = np.empty((len(offsets), *block_shape), dtype=dtype)
     if out.size:

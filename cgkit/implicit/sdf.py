@@ -46,6 +46,7 @@ class _Node:
     """Shared bookkeeping of 2D and 3D nodes (immutable after construction)."""
 
     dim = 3
+    fusable = True  # False for nodes without generated code (Python callables)
 
     def __init__(self, children=(), *, exact: bool, lipschitz: float, aabb=None,
                  exterior_exact: bool | None = None):
@@ -55,6 +56,11 @@ class _Node:
         self.aabb = _freeze_box(aabb)
         # Exact wherever f >= 0 (true of every exact node and of unions of them).
         self.exterior_exact = bool(exact if exterior_exact is None else exterior_exact)
+
+    @property
+    def is_fusable(self) -> bool:
+        """True if the whole tree can run as one generated kernel."""
+        return type(self).fusable and all(c.is_fusable for c in self.children)
 
     @property
     def n_nodes(self) -> int:
