@@ -16,12 +16,12 @@ from __future__ import annotations
 import numpy as np
 
 from .._numba import jit
-from ._mc_tables import (CASE_AMBIGUOUS_FACES, CORNER_OFFSETS, EDGE_AXIS, EDGE_CORNERS, FACE_CORNERS,
-                         LOOP_CENTER, LOOP_COUNT, LOOP_EDGES, LOOP_LEN, LOOP_START, MAX_LOOPS)
+from ._mc_tables import (CASE_AMBIGUOUS_FACES, CORNER_OFFSETS, EDGE_AXIS, EDGE_CORNERS, EXTRA_BASE,
+                         EXTRA_COUNT, FACE_CORNERS, LOOP_CENTER, LOOP_COUNT, LOOP_EDGES, LOOP_LEN, LOOP_START,
+                         MAX_LOOPS, TRI_COUNT, TRIANGLES)
 
 MAX_TRIS = 64
 MAX_EXTRA = 16
-EXTRA_BASE = 20
 
 # Module-level constants are frozen into the compiled code by numba (small
 # dtypes: numba only caches kernels whose global arrays are under 1 MB).
@@ -35,6 +35,9 @@ _LOOP_START = np.ascontiguousarray(LOOP_START, dtype=np.int8)
 _LOOP_LEN = np.ascontiguousarray(LOOP_LEN, dtype=np.int8)
 _LOOP_EDGES = np.ascontiguousarray(LOOP_EDGES, dtype=np.int8)
 _LOOP_CENTER = np.ascontiguousarray(LOOP_CENTER, dtype=np.int8)
+_TRI_COUNT = np.ascontiguousarray(TRI_COUNT, dtype=np.int8)
+_EXTRA_COUNT = np.ascontiguousarray(EXTRA_COUNT, dtype=np.int8)
+_TRIANGLES = np.ascontiguousarray(TRIANGLES, dtype=np.int8)
 # Slice corners of the interior sweep along z, in cyclic order: (0,0),(1,0),(1,1),(0,1).
 _SLICE_BOTTOM = np.array([0, 1, 3, 2], dtype=np.int64)
 
@@ -340,3 +343,50 @@ def cube_triangles_kernel(idx, partner, pos, tris, extra_pos):
                     nt = _emit(tris, nt, bj1, bj, EXTRA_BASE + ri)
                     j += 1
     return nt, nx
+
+
+@jit
+def corner_values_kernel(values, level, i, j, k, s):
+    """The cell's 8 corner values minus the level, into ``s``."""
+    for c in range(8):
+        s[c] = np.float64(values[i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2)]) - level
+
+
+@jit
+def cell_triangles_kernel(case, s, at_level, partner, pos, tris, extra_pos, need_geometry):
+    """Triangles of a cell with corner-merged ids and degenerate ones dropped.
+
+    ``s`` holds the 8 corner values minus the level, ``at_level`` whether one
+    is exactly 0. Returns (n_triangles, n_extra, table_index, fast) where
+    ``fast`` means the table counts apply and ``tris`` was not filled (only
+    when not ``need_geometry``).
+    """
+    bits = face_bits_kernel(case, s)
+    idx = case * 64 + bits
+    tubes = 0
+    if _LOOP_COUNT[idx] >= 2:
+        tubes = tunnel_partners_kernel(idx, s, bits, partner)
+    else:
+        partner[0] = -1
+    if not need_geometry and not at_level and tubes == 0:
+        return _TRI_COUNT[idx], _EXTRA_COUNT[idx], idx, True
+    if tubes == 0:
+        for li in range(4):
+            partner[li] = -1
+    local_positions_kernel(s, pos)
+    nt, nx = cube_triangles_kernel(idx, partner, pos, tris, extra_pos)
+    if at_level:
+        kept = 0
+        for m in range(nt):
+            a, b, c = tris[m, 0], tris[m, 1], tris[m, 2]
+            if a < 12:
+                a = canonical_kernel(s, a)
+            if b < 12:
+                b = canonical_kernel(s, b)
+            if c < 12:
+                c = canonical_kernel(s, c)
+            if a != b and b != c and a != c:
+                tris[kept, 0], tris[kept, 1], tris[kept, 2] = a, b, c
+                kept += 1
+        nt = kept
+    return nt, nx, idx, False

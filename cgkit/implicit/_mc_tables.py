@@ -40,10 +40,11 @@ import numpy as np
 __all__ = [
     "CORNER_OFFSETS", "EDGE_CORNERS", "EDGE_AXIS", "FACE_CORNERS", "FACE_EDGES",
     "CASE_AMBIGUOUS_FACES", "LOOP_COUNT", "LOOP_START", "LOOP_LEN", "LOOP_EDGES",
-    "LOOP_CENTER", "TRI_COUNT", "EXTRA_COUNT", "MAX_LOOPS", "trace_loops",
+    "LOOP_CENTER", "TRI_COUNT", "EXTRA_COUNT", "TRIANGLES", "MAX_LOOPS", "EXTRA_BASE", "trace_loops",
 ]
 
 MAX_LOOPS = 4
+EXTRA_BASE = 20  # local id of a cell's first extra (centre) vertex; 12 + c is corner c
 
 CORNER_OFFSETS = np.array([[c & 1, (c >> 1) & 1, (c >> 2) & 1] for c in range(8)], dtype=np.int64)
 
@@ -184,6 +185,7 @@ def _build():
     loop_center = np.zeros((n, MAX_LOOPS), dtype=np.int64)
     tri_count = np.zeros(n, dtype=np.int64)
     extra_count = np.zeros(n, dtype=np.int64)
+    triangles = np.zeros((n, 12, 3), dtype=np.int64)
     for case in range(256):
         for bits in range(64):
             if bits & ~amb[case]:
@@ -196,18 +198,28 @@ def _build():
                 loop_edges[idx, pos:pos + len(loop)] = loop
                 loop_center[idx, li] = int(center)
                 pos += len(loop)
-                tri_count[idx] += len(loop) if center else len(loop) - 2
+                for tri in _disk(loop, EXTRA_BASE + extra_count[idx] if center else None):
+                    triangles[idx, tri_count[idx]] = tri
+                    tri_count[idx] += 1
                 extra_count[idx] += int(center)
             loop_count[idx] = len(loops)
         for bits in range(64):
             src, dst = case * 64 + (bits & amb[case]), case * 64 + bits
-            for arr in (loop_count, loop_start, loop_len, loop_edges, loop_center, tri_count, extra_count):
+            for arr in (loop_count, loop_start, loop_len, loop_edges, loop_center, tri_count, extra_count,
+                        triangles):
                 arr[dst] = arr[src]
-    return amb, loop_count, loop_start, loop_len, loop_edges, loop_center, tri_count, extra_count
+    return amb, loop_count, loop_start, loop_len, loop_edges, loop_center, tri_count, extra_count, triangles
+
+
+def _disk(loop, center):
+    """Triangles spanning one loop: a fan from its first vertex, or around ``center``."""
+    if center is None:
+        return [(loop[0], loop[m], loop[m + 1]) for m in range(1, len(loop) - 1)]
+    return [(center, loop[m], loop[(m + 1) % len(loop)]) for m in range(len(loop))]
 
 
 (CASE_AMBIGUOUS_FACES, LOOP_COUNT, LOOP_START, LOOP_LEN, LOOP_EDGES, LOOP_CENTER,
- TRI_COUNT, EXTRA_COUNT) = _build()
+ TRI_COUNT, EXTRA_COUNT, TRIANGLES) = _build()
 for _a in (CORNER_OFFSETS, EDGE_CORNERS, EDGE_AXIS, FACE_CORNERS, FACE_EDGES, CASE_AMBIGUOUS_FACES,
-           LOOP_COUNT, LOOP_START, LOOP_LEN, LOOP_EDGES, LOOP_CENTER, TRI_COUNT, EXTRA_COUNT):
+           LOOP_COUNT, LOOP_START, LOOP_LEN, LOOP_EDGES, LOOP_CENTER, TRI_COUNT, EXTRA_COUNT, TRIANGLES):
     _a.setflags(write=False)

@@ -6,7 +6,8 @@ import numpy as np
 
 from .._validate import as_scalar, as_vector, check_choice
 from ..mesh.mesh import Mesh
-from ._mc_kernels import count_kernel, emit_kernel, first_nonfinite_kernel
+from .._numba import num_threads
+from ._mc_kernels import count_kernel, emit_kernel
 from ._mc_refine import refine_crossings
 
 __all__ = ["marching_cubes"]
@@ -25,13 +26,13 @@ def _as_values(values) -> np.ndarray:
         raise ValueError(f"`values` must have shape (nx, ny, nz); got {a.shape}")
     if a.dtype not in (np.float32, np.float64):
         a = a.astype(np.float64)
-    a = np.ascontiguousarray(a)
-    if a.size:
-        bad = first_nonfinite_kernel(a.reshape(-1))
-        if bad >= 0:
-            at = tuple(int(x) for x in np.unravel_index(bad, a.shape))
-            raise ValueError(f"`values` must be finite; got {a.reshape(-1)[bad]} at index {at}")
-    return a
+    return np.ascontiguousarray(a)
+
+
+def _raise_nonfinite(a: np.ndarray):
+    bad = np.argwhere(~np.isfinite(a))
+    raise ValueError(f"`values` must be finite; got {len(bad)} non-finite value(s), first "
+                     f"{a[tuple(bad[0])]} at index {tuple(int(x) for x in bad[0])}")
 
 
 def _as_spacing(spacing) -> np.ndarray:
@@ -152,14 +153,19 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
         check_choice("refine", refine, _REFINE)
         if function is None:
             raise ValueError("`function` is required when `refine` is given")
-    if min(a.shape) < 2:
+    if a.size == 0:
         return Mesh.empty()
 
     nx, ny = a.shape[:2]
     row_v = np.zeros((nx, ny), dtype=np.int64)
     row_f = np.zeros((nx, ny), dtype=np.int64)
     row_x = np.zeros((nx, ny), dtype=np.int64)
-    count_kernel(a, lev, row_v, row_f, row_x)
+    n_chunks = min(nx, 2 * num_threads())
+    bad = np.zeros(n_chunks, dtype=np.int64)
+    # The counting pass classifies every value and checks finiteness on the way.
+    count_kernel(a, lev, n_chunks, row_v, row_f, row_x, bad)
+    if bad.any():
+        _raise_nonfinite(a)
     n_main, n_faces, n_extra = int(row_v.sum()), int(row_f.sum()), int(row_x.sum())
     if n_faces == 0:
         return Mesh.empty()
@@ -169,7 +175,7 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
     normals = np.empty((n_total, 3))
     faces = np.empty((n_faces, 3), dtype=np.int64)
     codes = np.empty(n_main if refine is not None else 1, dtype=np.int64)
-    emit_kernel(a, lev, sp, org, row_v, row_f, row_x, n_main, verts, normals, faces, codes,
+    emit_kernel(a, lev, sp, org, n_chunks, row_v, row_f, row_x, n_main, verts, normals, faces, codes,
                 refine is not None)
     if refine is not None:
         refine_crossings(a, lev, sp, org, codes, verts[:n_main], function, gradient, refine)
