@@ -34,8 +34,10 @@ class Offset(SDF):
 
     def __init__(self, child, amount, onion):
         self.amount, self.onion = amount, onion
-        super().__init__((child,), exact=child.exact, lipschitz=child.lipschitz,
-                         aabb=_grow(child.aabb, amount), exterior_exact=child.exterior_exact)
+        # {f <= r} lies within r of the child's box only if f is exact outside.
+        aabb = _grow(child.aabb, amount) if child.exterior_exact else None
+        super().__init__((child,), exact=child.exact, lipschitz=child.lipschitz, aabb=aabb,
+                         exterior_exact=child.exterior_exact)
 
     def _np(self, p):
         v = self.children[0]._np(p)
