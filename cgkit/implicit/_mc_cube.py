@@ -262,10 +262,34 @@ def _emit(tris, nt, a, b, c):
 
 
 @jit
+def fan_apex_kernel(idx, st, ln, pos):
+    """Fan apex (offset in the loop) with the smallest sum of squared diagonal lengths.
+
+    For a quad this is the shorter diagonal. Any choice is topologically
+    sound (the loop crosses every face once, so no diagonal can be shared
+    with a neighbouring cell); short diagonals keep the triangles close to
+    the surface. Ties keep the lowest offset, so the choice is deterministic.
+    """
+    if ln <= 3:
+        return 0
+    best, arg = 1e300, 0
+    for a in range(ln):
+        ea = _LOOP_EDGES[idx, st + a]
+        tot = 0.0
+        for m in range(2, ln - 1):
+            eb = _LOOP_EDGES[idx, st + (a + m) % ln]
+            for d in range(3):
+                tot += (pos[ea, d] - pos[eb, d]) ** 2
+        if tot < best:
+            best, arg = tot, a
+    return arg
+
+
+@jit
 def cube_triangles_kernel(idx, partner, pos, tris, extra_pos):
     """Triangles of one cell in local vertex ids (before merging on corners).
 
-    Disks: a fan from the loop's first vertex, or around a centre vertex when
+    Disks: a fan from the vertex of shortest diagonals, or around a centre vertex when
     the loop crosses a face twice. Tubes (``partner``): a ring of extra
     vertices halfway between loop A and the centroid of loop B, a quad strip
     from A to the ring and a zipper from the ring to B; every diagonal then
@@ -294,9 +318,11 @@ def cube_triangles_kernel(idx, partner, pos, tris, extra_pos):
                 for m in range(ln):
                     nt = _emit(tris, nt, cid, _LOOP_EDGES[idx, st + m], _LOOP_EDGES[idx, st + (m + 1) % ln])
             else:
-                e0 = _LOOP_EDGES[idx, st]
+                a0 = fan_apex_kernel(idx, st, ln, pos)
+                e0 = _LOOP_EDGES[idx, st + a0]
                 for m in range(1, ln - 1):
-                    nt = _emit(tris, nt, e0, _LOOP_EDGES[idx, st + m], _LOOP_EDGES[idx, st + m + 1])
+                    nt = _emit(tris, nt, e0, _LOOP_EDGES[idx, st + (a0 + m) % ln],
+                               _LOOP_EDGES[idx, st + (a0 + m + 1) % ln])
         elif p > li:
             # Tube: A = loop li, B = loop p.
             sb, lb = _LOOP_START[idx, p], _LOOP_LEN[idx, p]

@@ -173,8 +173,8 @@ def _emit_chunk(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_
                 case = np.int64(c0 & 15) | (np.int64(c1 & 15) << 4)
                 at_level = ((c0 | c1) & 16) != 0
                 base = case * 64
-                if not at_level and _AMBIG[case] == 0 and _LOOP_COUNT[base] < 2:
-                    for m in range(_TRI_COUNT[base]):
+                if not at_level and _TRI_COUNT[base] == 1 and _LOOP_COUNT[base] == 1:
+                    for m in range(1):
                         for q in range(3):
                             faces[fid, q] = global_id_kernel(_TRIANGLES[base, m, q], j, k, b0, b1, cum,
                                                              row_base)
