@@ -122,6 +122,8 @@ def sparse_marching_cubes(sdf, shape, origin, spacing, *, block_size=8, dtype=np
             sl[a + 1] = slice(ext[b] + 1, None)
             src[a + 1] = slice(ext[b], ext[b] + 1)
             vals[tuple(sl)] = vals[tuple(src)]
+    if len(offs) == 0:
+        return np.zeros((0, 3)), np.zeros((0, 3), np.int64), SparseStats(int(evaluated), dense, 0, 0)
     flat = vals.reshape(len(vals), -1)
     mixed = (flat.min(1) < 0.0) & (flat.max(1) >= 0.0)
     vals, offs = vals[mixed], offs[mixed]

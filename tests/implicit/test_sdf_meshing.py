@@ -1,0 +1,94 @@
+"""SDF -> mesh (dense and sparse), SDF -> points, occupancy grids."""
+
+import numpy as np
+import pytest
+
+import cgkit.implicit as im
+from tests.implicit.sdf_reference import canonical
+
+SCENE = lambda: (im.sphere(0.6) | im.box(0.45)) - im.capped_cylinder(0.25, 1.0)  # noqa: E731
+
+
+def _same_triangles(a, b):
+    return a.n_vertices == b.n_vertices and a.n_faces == b.n_faces and np.array_equal(canonical(a), canonical(b))
+
+
+@pytest.mark.parametrize("make, res", [(SCENE, 40), (lambda: im.sphere(0.6), 30), (SCENE, 23)])
+def test_sparse_mesh_equals_dense_mesh_exactly(make, res):
+    sdf = make()
+    dense, ds = im.mesh_sdf(sdf, resolution=res, mode="dense", return_stats=True)
+    sparse, ss = im.mesh_sdf(sdf, resolution=res, mode="sparse", block_size=4, return_stats=True)
+    assert dense.n_faces > 0 and _same_triangles(dense, sparse)
+    # also equal to marching cubes called directly on the dense grid
+    shape, o, h = im.sampling_grid(sdf, resolution=res)
+    direct = im.marching_cubes(im.evaluate_grid(sdf, shape, origin=o, spacing=h), spacing=h, origin=o)
+    assert _same_triangles(direct, sparse)
+    assert ds.fraction == 1.0 and ss.dense_points == ds.dense_points
+
+
+def test_sparse_mesh_evaluates_a_small_fraction_at_higher_resolution():
+    sdf = SCENE()
+    m, st = im.mesh_sdf(sdf, bounds=((-1, -1, -1), (1, 1, 1)), resolution=128, mode="sparse",
+                        return_stats=True)
+    assert st.fraction < 0.4 and m.n_faces > 0  # ~8% at 512^3 (see benchmarks/results/sdf_sparse.md)
+    assert st.evaluated_points < st.dense_points
+
+
+def test_mesh_is_closed_and_outward():
+    m = im.mesh_sdf(im.sphere(0.6), resolution=30)
+    v, f = np.asarray(m.vertices), np.asarray(m.faces)
+    vol = np.einsum("ij,ij->i", v[f[:, 0]], np.cross(v[f[:, 1]], v[f[:, 2]])).sum() / 6
+    assert abs(vol - 4 / 3 * np.pi * 0.6 ** 3) < 0.02
+    # every edge shared by exactly two faces, in opposite directions
+    e = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    assert len(np.unique(e, axis=0)) == len(e)
+    assert len(np.unique(np.sort(e, axis=1), axis=0)) * 2 == len(e)
+    # normals point outward, along the position for a sphere
+    assert np.all(np.einsum("ij,ij->i", np.asarray(m.normals), v) > 0.99 * np.linalg.norm(v, axis=1))
+
+
+def test_auto_mode_falls_back_to_dense_without_a_bound_and_sparse_refuses():
+    unbounded = im.repeat(im.sphere(0.45), 0.5, count=1)  # tile wider than its cell: no bound
+    assert unbounded.lipschitz == np.inf
+    m, st = im.mesh_sdf(unbounded, resolution=16, return_stats=True)
+    assert st.fraction == 1.0 and m.n_faces > 0
+    with pytest.raises(ValueError, match="mode"):
+        im.mesh_sdf(unbounded, resolution=16, mode="sparse")
+
+
+def test_no_surface_in_the_box_gives_an_empty_mesh():
+    for mode in ("dense", "sparse"):
+        m = im.mesh_sdf(im.sphere(0.6), bounds=((2, 2, 2), (3, 3, 3)), resolution=8, mode=mode)
+        assert m.n_faces == 0 and m.n_vertices == 0
+
+
+def test_mesh_sdf_rejects_bad_arguments():
+    with pytest.raises(ValueError, match="bounds"):
+        im.mesh_sdf(im.plane())
+    with pytest.raises(ValueError, match="bounds"):
+        im.mesh_sdf(im.sphere(), bounds=((0, 0, 0), (0, 1, 1)))
+    with pytest.raises(ValueError, match="mode"):
+        im.mesh_sdf(im.sphere(), mode="octree")
+    with pytest.raises(ValueError, match="block_size"):
+        im.mesh_sdf(im.sphere(), block_size=1)
+    with pytest.raises(ValueError, match="resolution"):
+        im.mesh_sdf(im.sphere(), resolution=0)
+
+
+def test_sdf_to_points_projects_onto_the_surface():
+    sdf = SCENE()
+    p, n, ok = im.sdf_to_points(sdf, 400, seed=1)
+    assert p.shape == (400, 3) and ok.mean() > 0.95
+    assert np.abs(sdf(p[ok])).max() <= 1e-9
+    np.testing.assert_allclose(np.linalg.norm(n[ok], axis=1), 1.0)
+    # stable: the same seed gives the same points; zero count gives empty arrays
+    assert np.array_equal(im.sdf_to_points(sdf, 400, seed=1)[0], p)
+    assert im.sdf_to_points(sdf, 0)[0].shape == (0, 3)
+
+
+def test_occupancy_grid_matches_voxel_centres():
+    sdf = im.sphere(0.5)
+    occ = im.occupancy_grid(sdf, (10, 10, 10), origin=(-1, -1, -1), spacing=0.2)
+    c = -1 + 0.2 * (np.arange(10) + 0.5)
+    X, Y, Z = np.meshgrid(c, c, c, indexing="ij")
+    assert np.array_equal(occ, np.sqrt(X ** 2 + Y ** 2 + Z ** 2) <= 0.5)
