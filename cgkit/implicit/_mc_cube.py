@@ -18,7 +18,7 @@ import numpy as np
 from .._numba import jit
 from ._mc_tables import (CASE_AMBIGUOUS_FACES, CORNER_OFFSETS, EDGE_AXIS, EDGE_CORNERS, EXTRA_BASE,
                          EXTRA_COUNT, FACE_CORNERS, LOOP_CENTER, LOOP_COUNT, LOOP_EDGES, LOOP_LEN, LOOP_START,
-                         MAX_LOOPS, TRI_COUNT, TRIANGLES)
+                         MAX_LOOPS, TRI_COUNT)
 
 MAX_TRIS = 64
 MAX_EXTRA = 16
@@ -37,7 +37,6 @@ _LOOP_EDGES = np.ascontiguousarray(LOOP_EDGES, dtype=np.int8)
 _LOOP_CENTER = np.ascontiguousarray(LOOP_CENTER, dtype=np.int8)
 _TRI_COUNT = np.ascontiguousarray(TRI_COUNT, dtype=np.int8)
 _EXTRA_COUNT = np.ascontiguousarray(EXTRA_COUNT, dtype=np.int8)
-_TRIANGLES = np.ascontiguousarray(TRIANGLES, dtype=np.int8)
 # Slice corners of the interior sweep along z, in cyclic order: (0,0),(1,0),(1,1),(0,1).
 _SLICE_BOTTOM = np.array([0, 1, 3, 2], dtype=np.int64)
 
@@ -270,16 +269,38 @@ def fan_apex_kernel(idx, st, ln, pos):
     with a neighbouring cell); short diagonals keep the triangles close to
     the surface. Ties keep the lowest offset, so the choice is deterministic.
     """
+    lp = np.empty((12, 3))
+    for m in range(ln):
+        e = _LOOP_EDGES[idx, st + m]
+        for d in range(3):
+            lp[m, d] = pos[e, d]
+    return loop_apex_kernel(ln, lp)
+
+
+@jit
+def loop_positions_kernel(idx, st, ln, s, lp):
+    """Local positions of the vertices of one loop, ``lp[m] = pos of edge m of the loop``."""
+    for m in range(ln):
+        e = _LOOP_EDGES[idx, st + m]
+        lo, hi = _EDGE_CORNERS[e, 0], _EDGE_CORNERS[e, 1]
+        a = _EDGE_AXIS[e]
+        lp[m, 0] = _CORNER_OFFSETS[lo, 0]
+        lp[m, 1] = _CORNER_OFFSETS[lo, 1]
+        lp[m, 2] = _CORNER_OFFSETS[lo, 2]
+        lp[m, a] = s[lo] / (s[lo] - s[hi])
+
+
+@jit
+def loop_apex_kernel(ln, lp):
+    """Fan apex of a loop from its vertex positions ``lp`` (see ``fan_apex_kernel``)."""
     if ln <= 3:
         return 0
     best, arg = 1e300, 0
     for a in range(ln):
-        ea = _LOOP_EDGES[idx, st + a]
         tot = 0.0
         for m in range(2, ln - 1):
-            eb = _LOOP_EDGES[idx, st + (a + m) % ln]
-            for d in range(3):
-                tot += (pos[ea, d] - pos[eb, d]) ** 2
+            b = (a + m) % ln
+            tot += (lp[a, 0] - lp[b, 0]) ** 2 + (lp[a, 1] - lp[b, 1]) ** 2 + (lp[a, 2] - lp[b, 2]) ** 2
         if tot < best:
             best, arg = tot, a
     return arg

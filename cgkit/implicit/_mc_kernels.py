@@ -18,8 +18,9 @@ from __future__ import annotations
 import numpy as np
 
 from .._numba import jit, pjit, prange
-from ._mc_cube import (_AMBIG, _LOOP_COUNT, _TRI_COUNT, _TRIANGLES, EXTRA_BASE, MAX_EXTRA, MAX_TRIS,
-                       cell_triangles_kernel, corner_values_kernel)
+from ._mc_cube import (_AMBIG, _LOOP_COUNT, _LOOP_EDGES, _LOOP_LEN, _TRI_COUNT, EXTRA_BASE, MAX_EXTRA,
+                       MAX_TRIS, cell_triangles_kernel, corner_values_kernel, loop_apex_kernel,
+                       loop_positions_kernel)
 from ._mc_rows import (bits_plane_kernel, cells_empty_kernel, row_bits_kernel, row_can_own_kernel,
                        row_cum_kernel, sign_plane_kernel, column_codes_kernel)
 from ._mc_vertices import global_id_kernel, trilinear_normal_kernel, write_row_vertices_kernel
@@ -130,6 +131,8 @@ def _emit_chunk(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_
     tris = np.empty((MAX_TRIS, 3), dtype=np.int64)
     extra_pos = np.empty((MAX_EXTRA, 3))
     gid = np.empty(EXTRA_BASE + MAX_EXTRA, dtype=np.int64)
+    loop_ids = np.empty(12, dtype=np.int64)
+    lp = np.empty((12, 3))
     sign_plane_kernel(values, level, i0, s0, u0)
     if i0 + 1 < nx:
         sign_plane_kernel(values, level, i0 + 1, s1, u1)
@@ -173,11 +176,20 @@ def _emit_chunk(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_
                 case = np.int64(c0 & 15) | (np.int64(c1 & 15) << 4)
                 at_level = ((c0 | c1) & 16) != 0
                 base = case * 64
-                if not at_level and _TRI_COUNT[base] == 1 and _LOOP_COUNT[base] == 1:
-                    for m in range(1):
-                        for q in range(3):
-                            faces[fid, q] = global_id_kernel(_TRIANGLES[base, m, q], j, k, b0, b1, cum,
-                                                             row_base)
+                if not at_level and _AMBIG[case] == 0 and _LOOP_COUNT[base] == 1:
+                    # One disk, no ambiguity: the common case, without the general machinery.
+                    ln = _LOOP_LEN[base, 0]
+                    for m in range(ln):
+                        loop_ids[m] = global_id_kernel(_LOOP_EDGES[base, m], j, k, b0, b1, cum, row_base)
+                    a0 = 0
+                    if ln > 3:
+                        corner_values_kernel(values, level, i, j, k, s)
+                        loop_positions_kernel(base, 0, ln, s, lp)
+                        a0 = loop_apex_kernel(ln, lp)
+                    for m in range(1, ln - 1):
+                        faces[fid, 0] = loop_ids[a0]
+                        faces[fid, 1] = loop_ids[(a0 + m) % ln]
+                        faces[fid, 2] = loop_ids[(a0 + m + 1) % ln]
                         fid += 1
                     continue
                 corner_values_kernel(values, level, i, j, k, s)

@@ -67,8 +67,36 @@ def row_bits_kernel(values, level, i, j, s0, sx, sy, has_x, has_y, bits):
     """Vertex bits of row (i, j) into ``bits``; returns the row's owned-vertex count.
 
     ``s0``, ``sx``, ``sy`` are the sign rows of (i, j), (i + 1, j), (i, j + 1);
-    ``has_x``/``has_y`` say whether those neighbours exist.
+    ``has_x``/``has_y`` say whether those neighbours exist. A first,
+    branch-free pass assumes no value is exactly at the level; rows that
+    have one are redone node by node.
     """
+    nz = values.shape[2]
+    if not has_x:
+        sx = s0
+    if not has_y:
+        sy = s0
+    acc = 0
+    total = 0
+    for k in range(nz - 1):
+        a = s0[k]
+        b = ((a & 1) << 4) | ((a ^ sx[k]) & 1) | (((a ^ sy[k]) & 1) << 1) | (((a ^ s0[k + 1]) & 1) << 2)
+        bits[k] = b
+        acc |= a | sx[k] | sy[k]
+        total += (b & 1) + ((b >> 1) & 1) + ((b >> 2) & 1)
+    a = s0[nz - 1]
+    b = ((a & 1) << 4) | ((a ^ sx[nz - 1]) & 1) | (((a ^ sy[nz - 1]) & 1) << 1)
+    bits[nz - 1] = b
+    acc |= a | sx[nz - 1] | sy[nz - 1]
+    total += (b & 1) + ((b >> 1) & 1)
+    if acc & 2:
+        total = _row_bits_at_level(values, level, i, j, s0, sx, sy, has_x, has_y, bits)
+    return total
+
+
+@jit
+def _row_bits_at_level(values, level, i, j, s0, sx, sy, has_x, has_y, bits):
+    """Node-by-node vertex bits for a row touching values exactly at the level."""
     nz = values.shape[2]
     total = 0
     for k in range(nz):

@@ -26,7 +26,7 @@ loops. Because a face's segments depend only on the face's own four values,
 the two cubes sharing a face produce the same segments in opposite
 directions, which is what makes the surface watertight.
 
-A loop becomes a disk: a fan from its first vertex, or, if the loop crosses
+A loop becomes a disk: a fan of ``len - 2`` triangles, or, if the loop crosses
 the same face twice (a fan diagonal there could coincide with one from the
 neighbouring cube), a fan around an extra centre vertex. The kernels may
 instead join two loops by a tube when the interior test says the trilinear
@@ -40,7 +40,7 @@ import numpy as np
 __all__ = [
     "CORNER_OFFSETS", "EDGE_CORNERS", "EDGE_AXIS", "FACE_CORNERS", "FACE_EDGES",
     "CASE_AMBIGUOUS_FACES", "LOOP_COUNT", "LOOP_START", "LOOP_LEN", "LOOP_EDGES",
-    "LOOP_CENTER", "TRI_COUNT", "EXTRA_COUNT", "TRIANGLES", "MAX_LOOPS", "EXTRA_BASE", "trace_loops",
+    "LOOP_CENTER", "TRI_COUNT", "EXTRA_COUNT", "MAX_LOOPS", "EXTRA_BASE", "trace_loops",
 ]
 
 MAX_LOOPS = 4
@@ -185,7 +185,6 @@ def _build():
     loop_center = np.zeros((n, MAX_LOOPS), dtype=np.int64)
     tri_count = np.zeros(n, dtype=np.int64)
     extra_count = np.zeros(n, dtype=np.int64)
-    triangles = np.zeros((n, 12, 3), dtype=np.int64)
     for case in range(256):
         for bits in range(64):
             if bits & ~amb[case]:
@@ -198,28 +197,18 @@ def _build():
                 loop_edges[idx, pos:pos + len(loop)] = loop
                 loop_center[idx, li] = int(center)
                 pos += len(loop)
-                for tri in _disk(loop, EXTRA_BASE + extra_count[idx] if center else None):
-                    triangles[idx, tri_count[idx]] = tri
-                    tri_count[idx] += 1
+                tri_count[idx] += len(loop) if center else len(loop) - 2
                 extra_count[idx] += int(center)
             loop_count[idx] = len(loops)
         for bits in range(64):
             src, dst = case * 64 + (bits & amb[case]), case * 64 + bits
-            for arr in (loop_count, loop_start, loop_len, loop_edges, loop_center, tri_count, extra_count,
-                        triangles):
+            for arr in (loop_count, loop_start, loop_len, loop_edges, loop_center, tri_count, extra_count):
                 arr[dst] = arr[src]
-    return amb, loop_count, loop_start, loop_len, loop_edges, loop_center, tri_count, extra_count, triangles
-
-
-def _disk(loop, center):
-    """Triangles spanning one loop: a fan from its first vertex, or around ``center``."""
-    if center is None:
-        return [(loop[0], loop[m], loop[m + 1]) for m in range(1, len(loop) - 1)]
-    return [(center, loop[m], loop[(m + 1) % len(loop)]) for m in range(len(loop))]
+    return amb, loop_count, loop_start, loop_len, loop_edges, loop_center, tri_count, extra_count
 
 
 (CASE_AMBIGUOUS_FACES, LOOP_COUNT, LOOP_START, LOOP_LEN, LOOP_EDGES, LOOP_CENTER,
- TRI_COUNT, EXTRA_COUNT, TRIANGLES) = _build()
+ TRI_COUNT, EXTRA_COUNT) = _build()
 for _a in (CORNER_OFFSETS, EDGE_CORNERS, EDGE_AXIS, FACE_CORNERS, FACE_EDGES, CASE_AMBIGUOUS_FACES,
-           LOOP_COUNT, LOOP_START, LOOP_LEN, LOOP_EDGES, LOOP_CENTER, TRI_COUNT, EXTRA_COUNT, TRIANGLES):
+           LOOP_COUNT, LOOP_START, LOOP_LEN, LOOP_EDGES, LOOP_CENTER, TRI_COUNT, EXTRA_COUNT):
     _a.setflags(write=False)
