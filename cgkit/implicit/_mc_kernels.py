@@ -26,6 +26,25 @@ from ._mc_rows import (bits_plane_kernel, cells_empty_kernel, row_bits_kernel, r
 from ._mc_vertices import global_id_kernel, trilinear_normal_kernel, write_row_vertices_kernel
 
 
+# Below this many nodes the passes run serially: waking numba's thread pool costs
+# more than the work (tens of milliseconds on a loaded machine).
+PARALLEL_MIN_NODES = 1 << 21
+
+
+@jit
+def count_serial_kernel(values, level, row_vertices, row_faces, row_extra):
+    """The counting pass in the calling thread; returns False on a non-finite value."""
+    return _count_chunk(values, level, 0, values.shape[0], row_vertices, row_faces, row_extra)
+
+
+@jit
+def emit_serial_kernel(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_main,
+                       verts, normals, faces, edge_code, want_codes):
+    """The emitting pass in the calling thread."""
+    _emit_chunk(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_main,
+                verts, normals, faces, edge_code, want_codes, 0, values.shape[0])
+
+
 @pjit
 def count_kernel(values, level, n_chunks, row_vertices, row_faces, row_extra, bad_chunk):
     """Counting pass: owned vertices, triangles and extra vertices per row (i, j).

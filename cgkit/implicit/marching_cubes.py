@@ -7,7 +7,8 @@ import numpy as np
 from .._validate import as_scalar, as_vector, check_choice
 from ..mesh.mesh import Mesh
 from .._numba import num_threads
-from ._mc_kernels import count_kernel, emit_kernel
+from ._mc_kernels import (PARALLEL_MIN_NODES, count_kernel, count_serial_kernel, emit_kernel,
+                          emit_serial_kernel)
 from ._mc_refine import refine_crossings
 
 __all__ = ["marching_cubes"]
@@ -160,11 +161,16 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
     row_v = np.zeros((nx, ny), dtype=np.int64)
     row_f = np.zeros((nx, ny), dtype=np.int64)
     row_x = np.zeros((nx, ny), dtype=np.int64)
+    parallel = a.size >= PARALLEL_MIN_NODES and num_threads() > 1
     n_chunks = min(nx, 2 * num_threads())
-    bad = np.zeros(n_chunks, dtype=np.int64)
     # The counting pass classifies every value and checks finiteness on the way.
-    count_kernel(a, lev, n_chunks, row_v, row_f, row_x, bad)
-    if bad.any():
+    if parallel:
+        bad = np.zeros(n_chunks, dtype=np.int64)
+        count_kernel(a, lev, n_chunks, row_v, row_f, row_x, bad)
+        finite = not bad.any()
+    else:
+        finite = count_serial_kernel(a, lev, row_v, row_f, row_x)
+    if not finite:
         _raise_nonfinite(a)
     n_main, n_faces, n_extra = int(row_v.sum()), int(row_f.sum()), int(row_x.sum())
     if n_faces == 0:
@@ -175,8 +181,12 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
     normals = np.empty((n_total, 3))
     faces = np.empty((n_faces, 3), dtype=np.int64)
     codes = np.empty(n_main if refine is not None else 1, dtype=np.int64)
-    emit_kernel(a, lev, sp, org, n_chunks, row_v, row_f, row_x, n_main, verts, normals, faces, codes,
-                refine is not None)
+    if parallel:
+        emit_kernel(a, lev, sp, org, n_chunks, row_v, row_f, row_x, n_main, verts, normals, faces, codes,
+                    refine is not None)
+    else:
+        emit_serial_kernel(a, lev, sp, org, row_v, row_f, row_x, n_main, verts, normals, faces, codes,
+                           refine is not None)
     if refine is not None:
         refine_crossings(a, lev, sp, org, codes, verts[:n_main], function, gradient, refine)
     if gradient is not None:
