@@ -70,7 +70,8 @@ def bench_evaluation(table, quick):
     n = 20_000 if quick else 2_000_000
     for nodes in (3, 30):
         t = tree(nodes)
-        for dt in (np.float64, np.float32):
+        # --quick (the smoke test) skips the float32 variant of the big tree: its compile dominates.
+        for dt in ((np.float64,) if quick and nodes == 30 else (np.float64, np.float32)):
             p = _points(n, dt)
             im.evaluate(t, p[:100], dtype=dt)  # compile outside the timing
             res = compare({"fused": lambda: im.evaluate(t, p, dtype=dt),
@@ -95,14 +96,17 @@ def bench_sparse(table, quick):
     bounds = ((-1.0, -1.0, -1.0), (1.0, 1.0, 1.0))
     h = 2.0 / (n - 1)
     shape, origin, sp = im.sampling_grid(s, bounds=bounds, spacing=h)
-    im.mesh_sdf(s, bounds=bounds, resolution=16, mode="sparse", dtype=np.float32)  # compile
+    # float32 samples keep the dense 512^3 grid at 512 MiB; --quick uses float64 (kernels the
+    # tests already compiled).
+    dt = np.float64 if quick else np.float32
+    im.mesh_sdf(s, bounds=bounds, resolution=16, mode="sparse", dtype=dt)  # compile
 
     def dense():
-        v = im.evaluate_grid(s, shape, origin=origin, spacing=sp, dtype=np.float32)
+        v = im.evaluate_grid(s, shape, origin=origin, spacing=sp, dtype=dt)
         return im.marching_cubes(v, spacing=sp, origin=origin)
 
     def sparse():
-        return im.mesh_sdf(s, bounds=bounds, spacing=h, mode="sparse", dtype=np.float32, return_stats=True)
+        return im.mesh_sdf(s, bounds=bounds, spacing=h, mode="sparse", dtype=dt, return_stats=True)
 
     m_sparse, stats = sparse()
     m_dense = dense()
