@@ -9,6 +9,7 @@ from ..mesh.mesh import Mesh
 from .._numba import num_threads
 from ._mc_kernels import (PARALLEL_MIN_NODES, count_kernel, count_serial_kernel, emit_kernel,
                           emit_serial_kernel)
+from ._mc_mesh import trusted_mesh
 from ._mc_refine import refine_crossings
 
 __all__ = ["marching_cubes"]
@@ -191,7 +192,7 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
         refine_crossings(a, lev, sp, org, codes, verts[:n_main], function, gradient, refine)
     if gradient is not None:
         normals = _unit_rows(gradient(verts), "gradient")
-    return Mesh(verts, faces, normals=normals)
+    return trusted_mesh(verts, faces, np.ascontiguousarray(normals))
 
 
 def _exclusive_prefix(counts: np.ndarray) -> np.ndarray:

@@ -144,6 +144,19 @@ def test_integer_and_boolean_grids_are_accepted():
     assert np.allclose(mb.vertices, m.vertices)
 
 
+def test_output_passes_mesh_validation_and_is_read_only():
+    from cgkit.mesh.mesh import Mesh
+    f, h, o = _torus(20)
+    m = marching_cubes(f, spacing=h, origin=o)
+    checked = Mesh(m.vertices, m.faces, normals=m.normals)  # Mesh's own validation
+    assert np.array_equal(checked.faces, m.faces) and np.array_equal(checked.vertices, m.vertices)
+    assert m.vertices.dtype == np.float64 and m.faces.dtype == np.int64
+    for a in (m.vertices, m.faces, m.normals):
+        assert not a.flags.writeable
+    assert m.uv is None and m.colors is None
+    assert m.replace(normals=None).normals is None
+
+
 def test_input_is_not_modified():
     f, h, o = _sphere(12)
     before = f.copy()
