@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validate import as_points, as_scalar, as_vector, check_choice
+from .._validate import as_points, as_scalar, as_vector, check_choice, check_finite
 from . import _codegen
+from ._eval_kernels import nonfinite_count_kernel
 from .sdf import _Node
 
 __all__ = ["evaluate", "evaluate_grid", "gradient", "normals", "grid_points"]
@@ -54,7 +55,9 @@ def evaluate(sdf, points, *, method: str = "fused", dtype=None, chunk_size: int 
     check_choice("method", method, _METHODS)
     dt = _dtype(dtype)
     chunk = int(as_scalar("chunk_size", chunk_size, lo=1))
-    p = as_points("points", points, sdf.dim, dtype=dt)
+    p = as_points("points", points, sdf.dim, dtype=dt, finite=False)
+    if p.size and nonfinite_count_kernel(p.reshape(-1)):
+        check_finite("points", p)  # raises, naming the first bad entry
     out = np.empty(p.shape[0], dtype=dt)
     if p.shape[0] == 0:
         return out
