@@ -201,7 +201,9 @@ def level_set_to_mesh(level_set, *, level=0.0) -> Mesh:
     """Marching-cubes mesh of a level set's ``level`` iso-surface (outward, CCW)."""
     if not isinstance(level_set, LevelSet):
         raise TypeError(f"`level_set` must be a LevelSet; got {type(level_set).__name__}")
-    return marching_cubes(level_set.values, level=level, spacing=level_set.spacing, origin=level_set.origin)
+    # A writable copy: numba compiles separate kernels for read-only arrays.
+    return marching_cubes(np.array(level_set.values), level=level, spacing=level_set.spacing,
+                          origin=level_set.origin)
 
 
 def reinitialize(level_set, *, max_rounds=10, tol=1e-10) -> LevelSet:
