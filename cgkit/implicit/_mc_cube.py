@@ -411,7 +411,9 @@ def cell_triangles_kernel(case, s, at_level, partner, pos, tris, extra_pos, need
     bits = face_bits_kernel(case, s)
     idx = case * 64 + bits
     tubes = 0
-    if _LOOP_COUNT[idx] >= 2:
+    # Cells with a corner exactly at the level keep disks: merging that corner's
+    # vertices would collapse a tube's ring into zero-area triangles.
+    if _LOOP_COUNT[idx] >= 2 and not at_level:
         tubes = tunnel_partners_kernel(idx, s, bits, partner)
     else:
         partner[0] = -1

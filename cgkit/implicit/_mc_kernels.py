@@ -33,7 +33,7 @@ PARALLEL_MIN_NODES = 1 << 21
 
 @jit
 def count_serial_kernel(values, level, row_vertices, row_faces, row_extra):
-    """The counting pass in the calling thread; returns False on a non-finite value."""
+    """The counting pass in the calling thread; returns the flags of ``count_kernel``."""
     return _count_chunk(values, level, 0, values.shape[0], row_vertices, row_faces, row_extra)
 
 
@@ -46,24 +46,24 @@ def emit_serial_kernel(values, level, spacing, origin, row_voff, row_foff, row_e
 
 
 @pjit
-def count_kernel(values, level, n_chunks, row_vertices, row_faces, row_extra, bad_chunk):
+def count_kernel(values, level, n_chunks, row_vertices, row_faces, row_extra, flags):
     """Counting pass: owned vertices, triangles and extra vertices per row (i, j).
 
-    ``bad_chunk[c]`` is set to 1 when chunk c met a non-finite value.
+    ``flags[c]`` gets bit 0 when chunk c met a non-finite value and bit 1 when a
+    cell had a corner exactly at the level (vertices merged on nodes).
     """
     nx = values.shape[0]
     for c in prange(n_chunks):
         i0 = c * nx // n_chunks
         i1 = (c + 1) * nx // n_chunks
-        ok = _count_chunk(values, level, i0, i1, row_vertices, row_faces, row_extra)
-        bad_chunk[c] = 0 if ok else 1
+        flags[c] = _count_chunk(values, level, i0, i1, row_vertices, row_faces, row_extra)
 
 
 @jit
 def _count_chunk(values, level, i0, i1, row_vertices, row_faces, row_extra):
     nx, ny, nz = values.shape
     if i0 >= i1:
-        return True
+        return 0
     s0 = np.zeros((ny, nz), dtype=np.uint8)
     s1 = np.zeros((ny, nz), dtype=np.uint8)
     u0 = np.zeros(ny, dtype=np.int64)
@@ -75,6 +75,7 @@ def _count_chunk(values, level, i0, i1, row_vertices, row_faces, row_extra):
     pos = np.empty((12, 3))
     tris = np.empty((MAX_TRIS, 3), dtype=np.int64)
     extra_pos = np.empty((MAX_EXTRA, 3))
+    merged = False
     ok = sign_plane_kernel(values, level, i0, s0, u0)
     for i in range(i0, i1):
         has_x = i + 1 < nx
@@ -102,6 +103,8 @@ def _count_chunk(values, level, i0, i1, row_vertices, row_faces, row_extra):
                         nf += _TRI_COUNT[base]
                         continue
                     corner_values_kernel(values, level, i, j, k, s)
+                    if at_level:
+                        merged = True
                     nt, nxe, idx, fast = cell_triangles_kernel(case, s, at_level, partner, pos, tris,
                                                                extra_pos, False)
                     nf += nt
@@ -110,7 +113,7 @@ def _count_chunk(values, level, i0, i1, row_vertices, row_faces, row_extra):
             row_extra[i, j] = ne
         s0, s1 = s1, s0
         u0, u1 = u1, u0
-    return ok
+    return (0 if ok else 1) | (2 if merged else 0)
 
 
 @pjit

@@ -9,7 +9,7 @@ from ..mesh.mesh import Mesh
 from .._numba import num_threads
 from ._mc_kernels import (PARALLEL_MIN_NODES, count_kernel, count_serial_kernel, emit_kernel,
                           emit_serial_kernel)
-from ._mc_mesh import trusted_mesh
+from ._mc_mesh import cancel_coincident_faces, trusted_mesh
 from ._mc_refine import refine_crossings
 
 __all__ = ["marching_cubes"]
@@ -111,10 +111,14 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
     positive end sits exactly at the level, every crossed edge at that node
     would put its vertex on the node; they are merged into one *node vertex*
     and the triangles this makes degenerate (two equal corners) are dropped,
-    so there are no zero-area triangles and no duplicate vertices. Where the
-    at-level nodes pinch two sheets together (a double cone), the mesh stays
-    edge-manifold and closed but that node is a non-manifold vertex, as the
-    level set itself is.
+    so there are no zero-area triangles and no duplicate vertices. Where a
+    layer of at-level nodes is only one node thick, two sheets of the
+    surface land on the same nodes; coincident triangles of opposite
+    orientation then cancel (the surface is summed as an oriented chain), so
+    no duplicate faces remain and every edge is still traversed equally often
+    in both directions (no holes). Where at-level nodes pinch sheets together
+    (a double cone, two sheets touching along an edge), that vertex or edge
+    is non-manifold, as the level set itself is.
 
     Topology: ambiguous faces are resolved by the asymptotic decider (the
     positive corners are connected when the product of their values,
@@ -166,12 +170,12 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
     n_chunks = min(nx, 2 * num_threads())
     # The counting pass classifies every value and checks finiteness on the way.
     if parallel:
-        bad = np.zeros(n_chunks, dtype=np.int64)
-        count_kernel(a, lev, n_chunks, row_v, row_f, row_x, bad)
-        finite = not bad.any()
+        chunk_flags = np.zeros(n_chunks, dtype=np.int64)
+        count_kernel(a, lev, n_chunks, row_v, row_f, row_x, chunk_flags)
+        flags = int(np.bitwise_or.reduce(chunk_flags))
     else:
-        finite = count_serial_kernel(a, lev, row_v, row_f, row_x)
-    if not finite:
+        flags = int(count_serial_kernel(a, lev, row_v, row_f, row_x))
+    if flags & 1:
         _raise_nonfinite(a)
     n_main, n_faces, n_extra = int(row_v.sum()), int(row_f.sum()), int(row_x.sum())
     if n_faces == 0:
@@ -188,6 +192,8 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
     else:
         emit_serial_kernel(a, lev, sp, org, row_v, row_f, row_x, n_main, verts, normals, faces, codes,
                            refine is not None)
+    if flags & 2:
+        faces = cancel_coincident_faces(faces)
     if refine is not None:
         refine_crossings(a, lev, sp, org, codes, verts[:n_main], function, gradient, refine)
     if gradient is not None:

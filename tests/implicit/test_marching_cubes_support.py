@@ -23,6 +23,16 @@ def is_closed_oriented(faces: np.ndarray, n_vertices: int) -> bool:
     return bool(np.all(counts == 2) and len(np.unique(key)) == len(key) and np.isin(key, rkey).all())
 
 
+def is_balanced(faces: np.ndarray, n_vertices: int) -> bool:
+    """No holes in the chain sense: every directed edge occurs as often as its reverse."""
+    if len(faces) == 0:
+        return True
+    e = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+    fwd, cf = np.unique(e[:, 0] * (n_vertices + 1) + e[:, 1], return_counts=True)
+    rev, cr = np.unique(e[:, 1] * (n_vertices + 1) + e[:, 0], return_counts=True)
+    return bool(np.array_equal(fwd, rev) and np.array_equal(cf, cr))
+
+
 def is_vertex_manifold(faces: np.ndarray) -> bool:
     """The faces around every vertex form one fan (a single cycle of neighbours)."""
     by_vertex: dict[int, dict[int, int]] = {}

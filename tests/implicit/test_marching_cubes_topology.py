@@ -11,7 +11,7 @@ from hypothesis.extra.numpy import arrays
 from cgkit.implicit import _mc_cube, _mc_tables
 from cgkit.implicit.marching_cubes import marching_cubes
 from tests.implicit.test_marching_cubes_support import (assert_sound, euler_characteristic,
-                                                        has_duplicate_faces, has_duplicate_vertices,
+                                                        has_duplicate_faces, has_duplicate_vertices, is_balanced,
                                                         is_closed_oriented, triangle_areas)
 
 
@@ -103,14 +103,26 @@ def test_random_padded_fields_give_closed_manifold_surfaces(inner):
 @settings(deadline=None, max_examples=40)
 @given(arrays(np.int64, (4, 4, 4), elements=st.integers(-2, 2)), st.sampled_from([0, 1]))
 def test_integer_quantized_fields_have_no_holes_or_degenerate_triangles(inner, level):
-    # Many values sit exactly at the level: vertices merge on nodes, no zero-area triangles.
+    # Many values sit exactly at the level: vertices merge on nodes. Pinches may make edges
+    # non-manifold (the level set is), but there are no holes, duplicates or zero-area faces.
     v = -np.ones((6, 6, 6), dtype=np.int64)
     v[1:5, 1:5, 1:5] = inner
     m = marching_cubes(v, level=level)
-    assert is_closed_oriented(m.faces, m.n_vertices)
+    assert is_balanced(m.faces, m.n_vertices)
     assert not has_duplicate_faces(m.faces) and not has_duplicate_vertices(m.vertices)
     if m.n_faces:
         assert triangle_areas(m.vertices, m.faces).min() > 0
+
+
+def test_one_node_thick_layer_at_the_level_cancels_to_one_closed_surface():
+    # Found by hypothesis: at-level nodes between the padding and two inner negative nodes.
+    v = -np.ones((6, 6, 6))
+    v[1:5, 1:5, 1:5] = 0.0
+    v[1:3, 3, 2] = -1.0
+    m = marching_cubes(v)
+    assert is_balanced(m.faces, m.n_vertices)
+    assert not has_duplicate_faces(m.faces)
+    assert triangle_areas(m.vertices, m.faces).min() > 0
 
 
 def test_sphere_with_radius_on_grid_nodes_is_sound():
