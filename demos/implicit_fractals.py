@@ -7,19 +7,11 @@ import argparse
 import sys
 from pathlib import Path
 
-import imageio.v3 as iio
-import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import cgkit.implicit as im  # noqa: E402
-
-
-def to_srgb8(rgb):
-    """Linear [0, 1] RGB (row 0 at the bottom, cgkit's screen convention) -> 8-bit sRGB, top row first."""
-    c = np.clip(rgb, 0.0, 1.0)
-    s = np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
-    return np.round(s[::-1] * 255).astype(np.uint8)
+from cgkit.image import save_image  # noqa: E402
 
 
 def main(argv=None):
@@ -33,7 +25,7 @@ def main(argv=None):
     out = Path(args.out)
     for name, (counts, inside) in {"mandelbrot": im.mandelbrot(w, h, max_iter=500),
                                    "julia": im.julia(w, h, c=(-0.8, 0.156), max_iter=500)}.items():
-        iio.imwrite(out / f"{name}.png", to_srgb8(im.escape_time_colors(counts, inside)))
+        save_image(out / f"{name}.png", im.escape_time_colors(counts, inside))
         print(f"wrote {out / (name + '.png')} ({100 * inside.mean():.1f}% inside)")
     sponge = im.menger_sponge(1.0, args.menger_iterations)
     mesh, stats = im.mesh_sdf(sponge, resolution=args.menger_resolution, return_stats=True)

@@ -8,8 +8,7 @@ test suite can check that the shipped files equal what this script makes.
   ``cylinder.obj``, ``cone.obj``, ``plane.obj``: :mod:`cgkit.mesh.primitives`.
 - ``teapot.obj``: the Utah teapot from its 32 Bezier patches.
 - ``sdf_blob.obj``: an SDF model (a sphere smoothly united with a torus),
-  meshed with scikit-image's marching cubes from an analytic SDF written
-  below. (cgkit's implicit package will replace this when it lands.)
+  built and meshed with :mod:`cgkit.implicit` (marching cubes).
 
 All files have uv and normals. Values are rounded to 6 decimals to keep the
 files small (each well under 300 KB); seams are split as the generators
@@ -33,47 +32,37 @@ from cgkit.mesh.mesh import Mesh  # noqa: E402
 from cgkit.mesh.primitives import (cone, cube, cylinder, icosphere, plane_grid, spherical_uv, torus,  # noqa: E402
                                    uv_sphere)
 from cgkit.mesh.teapot import teapot  # noqa: E402
+from cgkit.transform import rotate_x  # noqa: E402
 
 DECIMALS = 6
 
 
-def blob_sdf(p):
-    """Signed distance (negative inside) of a sphere smoothly united with a torus.
+def blob_sdf():
+    """The SDF model: a sphere smoothly united with a torus about the y axis.
 
-    The polynomial smooth minimum with k = 0.25 is a bound, not an exact
-    distance, near the blend; fine for meshing on a grid.
+    Built with :mod:`cgkit.implicit`: ``smooth_union(sphere, torus, k=0.25)``.
+    The polynomial smooth minimum is a bound, not an exact distance, near the
+    blend; fine for meshing on a grid.
     """
-    sphere = np.linalg.norm(p, axis=-1) - 0.55
-    q = np.stack([np.hypot(p[..., 0], p[..., 2]) - 0.75, p[..., 1]], axis=-1)
-    tor = np.linalg.norm(q, axis=-1) - 0.18
-    k = 0.25
-    h = np.clip(0.5 + 0.5 * (tor - sphere) / k, 0.0, 1.0)
-    return tor * (1 - h) + sphere * h - k * h * (1 - h)
+    import cgkit.implicit as im
+
+    ring = im.rotate(im.torus(0.75, 0.18), rotate_x(np.pi / 2))  # cgkit's torus is about z
+    return im.smooth_union(im.sphere(0.55), ring, k=0.25)
 
 
 def sdf_blob(n=26):
-    """Mesh of :func:`blob_sdf` by marching cubes on an n^3 grid over [-1.1, 1.1]^3."""
-    from skimage.measure import marching_cubes
+    """Mesh of :func:`blob_sdf` by cgkit's marching cubes on an n^3 grid over [-1.1, 1.1]^3.
 
-    # An irrational offset keeps grid nodes off the iso-level (a node exactly at 0
-    # makes zero-area faces; see PITFALLS.md).
-    axis = np.linspace(-1.1, 1.1, n) + 1e-3 * np.sqrt(2)
-    X, Y, Z = np.meshgrid(axis, axis, axis, indexing="ij")
-    field = blob_sdf(np.stack([X, Y, Z], axis=-1))
-    assert not (field == 0).any()
-    step = axis[1] - axis[0]
-    verts, faces, _, _ = marching_cubes(field, 0.0, spacing=(step, step, step), gradient_direction="ascent")
-    verts = verts + axis[0]
-    # Analytic-SDF normals: central differences of the field at the vertices.
-    h = 1e-6
-    grad = np.stack([(blob_sdf(verts + h * e) - blob_sdf(verts - h * e)) / (2 * h) for e in np.eye(3)], axis=1)
-    normals = grad / np.linalg.norm(grad, axis=1, keepdims=True)
-    faces = faces.astype(np.int64)
-    tri = verts[faces]
-    if np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum() < 0:
-        faces = faces[:, ::-1].copy()  # make the winding outward (positive signed volume)
-    idx, faces, uv = spherical_uv(verts, faces)
-    return Mesh(verts[idx], faces, normals=normals[idx], uv=uv)
+    An irrational offset of the box keeps grid nodes off the iso-level, so the
+    shipped mesh has no at-level vertices.
+    """
+    import cgkit.implicit as im
+
+    lo = -1.1 + 1e-3 * np.sqrt(2)
+    step = 2.2 / (n - 1)
+    mesh = im.mesh_sdf(blob_sdf(), bounds=((lo, lo, lo), (lo + step * (n - 1),) * 3), spacing=step, mode="dense")
+    idx, faces, uv = spherical_uv(mesh.vertices, mesh.faces)
+    return Mesh(mesh.vertices[idx], faces, normals=mesh.normals[idx], uv=uv)
 
 
 def build_meshes():

@@ -46,6 +46,8 @@ def test_shipped_mesh_is_small_with_uv_normals_and_outward(name):
 def test_sdf_blob_vertices_lie_on_the_surface():
     mod = _script()
     m = read_mesh(MESHES / "sdf_blob.obj")
-    d = mod.blob_sdf(m.vertices)
+    d = mod.blob_sdf()(m.vertices)
     step = 2.2 / 25
     assert np.abs(d).max() < 0.1 * step
+    # outward: the SDF grows along the stored normals
+    assert (mod.blob_sdf()(m.vertices + 1e-3 * m.normals) > d).all()
