@@ -17,10 +17,10 @@ from .reconstruct import FILTERS, resolve
 from .setup import Geometry, triangle_setup
 from .visibility import coverage_counts, visibility_pass
 from .pipeline import DrawCall, rasterize, render
-from .mesh_render import MODES, render_mesh, vertex_normals
+from .mesh_render import MODES, render_mesh
 
 __all__ = [
     "Framebuffer", "Fragments", "PATTERNS", "sample_pattern", "FILTERS", "resolve",
     "Geometry", "triangle_setup", "visibility_pass", "coverage_counts", "DrawCall", "rasterize", "render",
-    "MODES", "render_mesh", "vertex_normals",
+    "MODES", "render_mesh",
 ]

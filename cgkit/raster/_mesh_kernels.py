@@ -1,39 +1,10 @@
-"""Numba kernels of ``render_mesh``'s default fragment functions and vertex normals."""
+"""Numba kernels of ``render_mesh``'s default fragment functions."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from .._numba import jit, pjit, prange
-
-
-@jit
-def area_weighted_normals_kernel(vertices, faces, out):
-    """``out[v] = normalize(sum over faces at v of (v1 - v0) x (v2 - v0))`` (0 if that sum is 0)."""
-    out[:] = 0.0
-    for f in range(faces.shape[0]):
-        a = faces[f, 0]
-        b = faces[f, 1]
-        c = faces[f, 2]
-        ux = vertices[b, 0] - vertices[a, 0]
-        uy = vertices[b, 1] - vertices[a, 1]
-        uz = vertices[b, 2] - vertices[a, 2]
-        vx = vertices[c, 0] - vertices[a, 0]
-        vy = vertices[c, 1] - vertices[a, 1]
-        vz = vertices[c, 2] - vertices[a, 2]
-        nx = uy * vz - uz * vy
-        ny = uz * vx - ux * vz
-        nz = ux * vy - uy * vx
-        for v in (a, b, c):
-            out[v, 0] += nx
-            out[v, 1] += ny
-            out[v, 2] += nz
-    for v in range(out.shape[0]):
-        n = np.sqrt(out[v, 0] ** 2 + out[v, 1] ** 2 + out[v, 2] ** 2)
-        if n > 0.0:
-            out[v, 0] /= n
-            out[v, 1] /= n
-            out[v, 2] /= n
 
 
 @jit(inline="always")

@@ -5,38 +5,15 @@ from __future__ import annotations
 import numpy as np
 
 from .._validate import as_faces, as_points, check_choice
+from ..mesh.normals import vertex_normals
 from ..transform import Camera
 from . import _mesh_kernels as M
 from .pipeline import DrawCall, render
 
-__all__ = ["MODES", "render_mesh", "vertex_normals"]
+__all__ = ["MODES", "render_mesh"]
 
 #: The documented ``render_mesh`` modes.
 MODES = ("normal", "depth", "shaded")
-
-
-def vertex_normals(vertices, faces):
-    """Area-weighted unit vertex normals.
-
-    Parameters
-    ----------
-    vertices : array_like, shape (N, 3)
-    faces : array_like, shape (F, 3), int
-        Counter-clockwise seen from outside.
-
-    Returns
-    -------
-    ndarray, shape (N, 3), float64
-        ``normalize(sum_f (v1 - v0) x (v2 - v0))`` over the faces at each
-        vertex (each face's cross product is twice its area times its unit
-        normal: area weighting, as libigl's default). Zero for vertices
-        without faces or whose sum vanishes.
-    """
-    v = as_points("vertices", vertices, 3)
-    f = as_faces("faces", faces, v.shape[0])
-    out = np.empty_like(v)
-    M.area_weighted_normals_kernel(v, f, out)
-    return out
 
 
 def render_mesh(vertices, faces, camera, *, width, height, samples=1, mode="normal", normals=None,
@@ -65,7 +42,8 @@ def render_mesh(vertices, faces, camera, *, width, height, samples=1, mode="norm
         to ``camera.eye``.
     normals : array_like, shape (N, 3), optional
         Per-vertex normals (in the same space as ``vertices``); default
-        :func:`vertex_normals` (area-weighted).
+        :func:`cgkit.mesh.vertex_normals` with
+        ``weighting='area'`` (libigl's default; zero for isolated vertices).
     cull_backfaces : bool
         Drop back faces.
     model : array_like, shape (4, 4), optional
@@ -104,8 +82,7 @@ def render_mesh(vertices, faces, camera, *, width, height, samples=1, mode="norm
         attrs = {}
     else:
         if normals is None:
-            n = np.empty_like(v)
-            M.area_weighted_normals_kernel(v, f, n)
+            n, _ = vertex_normals(v, f, weighting="area")
         else:
             n = as_points("normals", normals, 3)
             if n.shape[0] != v.shape[0]:

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 import trimesh
 
-from cgkit.raster import DrawCall, render, render_mesh, vertex_normals
+from cgkit.mesh import vertex_normals
+from cgkit.raster import DrawCall, render, render_mesh
 from cgkit.transform import Camera
 
 SPHERE = trimesh.creation.icosphere(subdivisions=3)
@@ -32,7 +33,7 @@ def _reference(mode, n):
 
 @pytest.mark.parametrize("mode", ["normal", "shaded"])
 def test_modes_follow_their_formulas(mode):
-    n = vertex_normals(SPHERE.vertices, SPHERE.faces)
+    n, _ = vertex_normals(SPHERE.vertices, SPHERE.faces, weighting="area")
     fb = render_mesh(SPHERE.vertices, SPHERE.faces, CAM, width=40, height=40, mode=mode)
     ref = _reference(mode, n)
     np.testing.assert_array_equal(fb.triangle_id, ref.triangle_id)
@@ -52,13 +53,6 @@ def test_depth_mode_shows_the_depth_buffer():
     fb = render_mesh(SPHERE.vertices, SPHERE.faces, CAM, width=32, height=32, mode="depth")
     hit = fb.triangle_id >= 0
     np.testing.assert_allclose(fb.color[hit][:, 0], fb.depth[hit], atol=1e-6)
-
-
-def test_vertex_normals_are_area_weighted_like_libigl():
-    igl = pytest.importorskip("igl")
-    n = vertex_normals(SPHERE.vertices, SPHERE.faces)
-    ref = igl.per_vertex_normals(SPHERE.vertices, SPHERE.faces.astype(np.int64), igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_AREA)
-    np.testing.assert_allclose(n, ref, atol=1e-9)
 
 
 def test_render_mesh_msaa_and_culling():
