@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from .._numba import jit
+from .._numba import jit, num_threads, pjit, prange
 
 # Weighting codes shared with normals.py.
 UNIFORM = 0
@@ -127,9 +127,9 @@ def corner_angles_kernel(vertices, faces, angles):
 
 
 @jit
-def _scatter_faces(vertices, faces, weighting, out):
-    """Add each face's weighted unit normal to the rows of its three vertices."""
-    for f in range(faces.shape[0]):
+def _scatter_faces(vertices, faces, weighting, out, lo, hi):
+    """Add the weighted unit normals of faces ``lo:hi`` to the rows of their vertices."""
+    for f in range(lo, hi):
         # Validated indices are non-negative: unsigned ones spare numba's
         # negative-index wraparound on every one of the 18 row accesses.
         i0, i1, i2 = np.uint64(faces[f, 0]), np.uint64(faces[f, 1]), np.uint64(faces[f, 2])
@@ -205,5 +205,45 @@ def vertex_normals_kernel(vertices, faces, weighting, out, valid):
     with one accumulator each) was slower on the 2-core shared benchmark
     machine, where a parallel region waits for its slowest, preempted thread.
     """
-    _scatter_faces(vertices, faces, weighting, out)
+    _scatter_faces(vertices, faces, weighting, out, 0, faces.shape[0])
     _normalize_rows(out, valid)
+
+
+@pjit
+def vertex_normals_parallel_kernel(vertices, faces, weighting, out, partial, valid):
+    """:func:`vertex_normals_kernel` with the faces split into ``partial.shape[0] + 1`` chunks.
+
+    Chunk 0 scatters into ``out``, chunk c > 0 into ``partial[c - 1]`` (all
+    zero on entry), one thread each; then every vertex sums its chunk rows in
+    chunk order and is normalized, in parallel over vertices. The result is
+    deterministic for a given chunk count; it differs from the serial kernel's
+    only by the order of the additions (rounding, ~1e-16).
+    """
+    n_chunks = partial.shape[0] + 1
+    n_faces = faces.shape[0]
+    for c in prange(n_chunks):
+        lo = c * n_faces // n_chunks
+        hi = (c + 1) * n_faces // n_chunks
+        if c == 0:
+            _scatter_faces(vertices, faces, weighting, out, lo, hi)
+        else:
+            _scatter_faces(vertices, faces, weighting, partial[c - 1], lo, hi)
+    for v in prange(out.shape[0]):
+        sx = out[v, 0]
+        sy = out[v, 1]
+        sz = out[v, 2]
+        for k in range(partial.shape[0]):
+            sx += partial[k, v, 0]
+            sy += partial[k, v, 1]
+            sz += partial[k, v, 2]
+        r = math.sqrt(sx * sx + sy * sy + sz * sz)
+        if r > 0.0:
+            out[v, 0] = sx / r
+            out[v, 1] = sy / r
+            out[v, 2] = sz / r
+            valid[v] = True
+        else:
+            out[v, 0] = 0.0
+            out[v, 1] = 0.0
+            out[v, 2] = 0.0
+            valid[v] = False

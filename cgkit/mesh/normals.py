@@ -34,6 +34,13 @@ DEGENERATE_SINE = _k.DEGENERATE_SINE
 WEIGHTINGS = ("uniform", "area", "angle")
 _CODES = {"uniform": _k.UNIFORM, "area": _k.AREA, "angle": _k.ANGLE}
 
+#: Angle-weighted vertex normals of meshes with at least this many faces are
+#: scattered in parallel (one face chunk per numba thread). Measured on 2 cores
+#: at 2M faces: angle weighting is compute-bound and gains (0.21x -> 0.15-0.17x
+#: libigl's time); uniform and area weighting are bound by memory traffic and
+#: lose to the extra accumulator and reduction pass, so they stay serial.
+PARALLEL_MIN_FACES = 200_000
+
 
 def _mesh_arrays(vertices, faces):
     return mesh_arrays(vertices, faces)
@@ -186,8 +193,12 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
     evaluated by an inlined rational approximation accurate to 5e-16
     (absolute), the third angle of a face as pi minus the other two.
     The scatter is one serial pass of a numba kernel over the faces (each
-    vertex sums its faces in face order, so results are reproducible bit for
-    bit); no per-face arrays are stored.
+    vertex sums its faces in face order); for angle weighting on meshes of at
+    least ``PARALLEL_MIN_FACES`` faces the faces are split into one chunk per
+    thread, each scattering into its own (N, 3) accumulator, summed per vertex
+    in chunk order. Both are
+    reproducible bit for bit for a given thread count; no per-face arrays are
+    stored.
 
     Examples
     --------
@@ -203,5 +214,10 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
     valid = np.zeros(n, dtype=bool)
     if f.shape[0] == 0 or n == 0:
         return out, valid
-    _k.vertex_normals_kernel(v, f, code, out, valid)
+    threads = _k.num_threads()
+    if code == _k.ANGLE and threads > 1 and f.shape[0] >= PARALLEL_MIN_FACES:
+        partial = np.zeros((threads - 1, n, 3))
+        _k.vertex_normals_parallel_kernel(v, f, code, out, partial, valid)
+    else:
+        _k.vertex_normals_kernel(v, f, code, out, valid)
     return out, valid

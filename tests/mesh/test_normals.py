@@ -375,3 +375,29 @@ def test_angle_weight_matches_atan2():
     d[50:100] = r[50:100] * rng.choice([-1.0, 1.0], 50)  # exactly 45 and 135 degrees
     got = np.array([k.angle_weight(a, b) for a, b in zip(r, d)])
     np.testing.assert_allclose(got, np.arctan2(r, d), rtol=0, atol=5e-16)
+
+
+@pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
+def test_parallel_scatter_matches_serial_and_libigl(weighting, monkeypatch):
+    from cgkit.mesh import _normals_kernels as kernels
+    from cgkit.mesh import normals as normals_module
+
+    m = trimesh.creation.icosphere(subdivisions=4)
+    v = np.vstack([np.asarray(m.vertices), [[5.0, 5.0, 5.0]]])  # plus one isolated vertex
+    f = np.vstack([np.asarray(m.faces, dtype=np.int64), [[0, 0, 1]]])  # plus one zero-area face
+    serial, ok_serial = normals_module.vertex_normals(v, f, weighting=weighting)
+    code = {"uniform": kernels.UNIFORM, "area": kernels.AREA, "angle": kernels.ANGLE}[weighting]
+    for chunks in (2, 3):
+        parallel, ok_parallel = np.zeros_like(v), np.zeros(len(v), dtype=bool)
+        kernels.vertex_normals_parallel_kernel(v, f, code, parallel, np.zeros((chunks - 1, len(v), 3)),
+                                               ok_parallel)
+        np.testing.assert_array_equal(ok_parallel, ok_serial)
+        assert not ok_parallel[-1] and (parallel[-1] == 0).all()
+        np.testing.assert_allclose(parallel, serial, atol=1e-15)
+    ref = igl.per_vertex_normals(v[:-1], f[:-1], IGL_WEIGHTING[weighting])
+    np.testing.assert_allclose(parallel[:-1], ref, atol=1e-12)
+    # the public function takes the parallel path for large angle-weighted meshes
+    monkeypatch.setattr(normals_module, "PARALLEL_MIN_FACES", 1)
+    public, ok_public = normals_module.vertex_normals(v, f, weighting=weighting)
+    np.testing.assert_allclose(public, serial, atol=1e-15)
+    np.testing.assert_array_equal(ok_public, ok_serial)
