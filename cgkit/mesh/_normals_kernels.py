@@ -215,7 +215,7 @@ def vertex_normals_parallel_kernel(vertices, faces, weighting, out, partial, val
 
     Chunk 0 scatters into ``out``, chunk c > 0 into ``partial[c - 1]`` (all
     zero on entry), one thread each; then every vertex sums its chunk rows in
-    chunk order and is normalized, in parallel over vertices. The result is
+    chunk order (in parallel over vertices) and the rows are normalized. The result is
     deterministic for a given chunk count; it differs from the serial kernel's
     only by the order of the additions (rounding, ~1e-16).
     """
@@ -229,21 +229,8 @@ def vertex_normals_parallel_kernel(vertices, faces, weighting, out, partial, val
         else:
             _scatter_faces(vertices, faces, weighting, partial[c - 1], lo, hi)
     for v in prange(out.shape[0]):
-        sx = out[v, 0]
-        sy = out[v, 1]
-        sz = out[v, 2]
         for k in range(partial.shape[0]):
-            sx += partial[k, v, 0]
-            sy += partial[k, v, 1]
-            sz += partial[k, v, 2]
-        r = math.sqrt(sx * sx + sy * sy + sz * sz)
-        if r > 0.0:
-            out[v, 0] = sx / r
-            out[v, 1] = sy / r
-            out[v, 2] = sz / r
-            valid[v] = True
-        else:
-            out[v, 0] = 0.0
-            out[v, 1] = 0.0
-            out[v, 2] = 0.0
-            valid[v] = False
+            out[v, 0] += partial[k, v, 0]
+            out[v, 1] += partial[k, v, 1]
+            out[v, 2] += partial[k, v, 2]
+    _normalize_rows(out, valid)
