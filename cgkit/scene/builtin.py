@@ -54,10 +54,12 @@ def default_camera(width: int, height: int, *, fov_y: float = np.radians(45.0)) 
 def headlight_fragment(color, eye, *, ambient=0.1, diffuse=0.7, specular=0.2, shininess=32.0):
     """A fragment function: per-pixel Blinn-Phong-like shading under a head light.
 
-    ``c = color * (ambient + diffuse max(0, N.L)) + specular max(0, N.H)^shininess``
+    ``c = color * (ambient + diffuse |N.L|) + specular |N.H|^shininess``
     with ``N`` the normalized interpolated world normal and ``L = H`` the unit
-    vector from the surface point to ``eye``. Expects per-vertex attributes
-    ``'position'`` and ``'normal'`` (world space).
+    vector from the surface point to ``eye``. Two-sided (``|N.L|`` rather than
+    ``max(0, N.L)``) so that the inside of open meshes such as the teapot's
+    spout is lit. Expects per-vertex attributes ``'position'`` and ``'normal'``
+    (world space).
     """
     base = as_vector("color", color)
     e = as_vector("eye", eye)

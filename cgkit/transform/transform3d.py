@@ -10,6 +10,7 @@ import numpy as np
 
 from .._validate import as_matrix, as_points, as_scalar
 from . import _kernels
+from .vectors import normalize as _normalize
 
 __all__ = [
     "scale", "translate", "rotate_x", "rotate_y", "rotate_z", "euler_xyz",
@@ -176,6 +177,5 @@ def transform_normals(m, normals, *, normalize: bool = True):
         raise ValueError("`m` has a singular linear part; normals cannot be transformed")
     n = transform_vectors(np.linalg.inv(lin).T, normals)
     if normalize:
-        from .vectors import normalize as _normalize
         n = _normalize(n, fallback=np.zeros(3))
     return n
