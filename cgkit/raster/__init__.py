@@ -8,6 +8,8 @@ deferred fragment processing (:class:`Fragments`), multisampling and resolve.
 Entry points: :func:`render` (several :class:`DrawCall` into one
 :class:`Framebuffer`), :func:`rasterize` (one batch of clip-space triangles),
 :func:`render_mesh` (a mesh with a default normal / depth / shaded look).
+Built-in fragment programs (:mod:`cgkit.raster.programs`) are shaded inside
+the deferred kernel.
 """
 
 from .framebuffer import Framebuffer
@@ -17,10 +19,11 @@ from .reconstruct import FILTERS, resolve
 from .setup import Geometry, triangle_setup
 from .visibility import coverage_counts, visibility_pass
 from .pipeline import DrawCall, rasterize, render
+from .programs import FragmentProgram, depth_program, headlight_program, normal_program
 from .mesh_render import MODES, render_mesh
 
 __all__ = [
     "Framebuffer", "Fragments", "PATTERNS", "sample_pattern", "FILTERS", "resolve",
     "Geometry", "triangle_setup", "visibility_pass", "coverage_counts", "DrawCall", "rasterize", "render",
-    "MODES", "render_mesh",
+    "FragmentProgram", "depth_program", "headlight_program", "normal_program", "MODES", "render_mesh",
 ]

@@ -22,6 +22,21 @@ def _first_occurrence(id_buf, y, x, s, t):
     return True
 
 
+@jit(inline="always")
+def _record_samples(id_buf, y, x, s, t, sfx, sfy):
+    """``(count, sum of x offsets, sum of y offsets)`` of pixel (x, y)'s samples from
+    ``s`` on that hold record ``t``."""
+    cnt = 0
+    sx = 0.0
+    sy = 0.0
+    for r in range(s, id_buf.shape[2]):
+        if id_buf[y, x, r] == t:
+            cnt += 1
+            sx += sfx[r]
+            sy += sfy[r]
+    return cnt, sx, sy
+
+
 @pjit
 def msaa_count_kernel(id_buf, lo, hi, counts):
     """``counts[y, x]``: distinct records in ``[lo, hi)`` among the pixel's samples."""
@@ -47,14 +62,7 @@ def msaa_write_kernel(id_buf, lo, hi, offsets, sfx, sfy, frag_pix, frag_rec, fra
                 t = id_buf[y, x, s]
                 if t < lo or t >= hi or not _first_occurrence(id_buf, y, x, s, t):
                     continue
-                cnt = 0
-                sx = 0.0
-                sy = 0.0
-                for r in range(s, ns):
-                    if id_buf[y, x, r] == t:
-                        cnt += 1
-                        sx += sfx[r]
-                        sy += sfy[r]
+                cnt, sx, sy = _record_samples(id_buf, y, x, s, t, sfx, sfy)
                 frag_pix[m] = y * w + x
                 frag_rec[m] = t - lo
                 frag_cov[m] = cnt
@@ -252,9 +260,10 @@ def resolve_ids_kernel(id_buf, depth_buf, rec_face, bases, sample_face, sample_d
     """Map record ids to (draw, face) ids (draw k owns ids ``[bases[k], bases[k+1])``);
     per pixel the minimum-depth sample (ties: lowest sample index) gives
     ``face_out``, ``draw_out`` and ``depth_out``. ``sample_face`` and
-    ``sample_draw`` may be (0, 0, 0) arrays (not wanted)."""
+    ``sample_draw`` may be (0, 0, 0) arrays, ``draw_out`` a (0, 0) array (not wanted)."""
     h, w, ns = id_buf.shape
     nd = bases.shape[0] - 1
+    want_draw = draw_out.shape[0] > 0
     per_sample = sample_face.shape[0] > 0
     per_sample_draw = sample_draw.shape[0] > 0
     for y in prange(h):
@@ -285,7 +294,8 @@ def resolve_ids_kernel(id_buf, depth_buf, rec_face, bases, sample_face, sample_d
                     sample_draw[y, x, s] = dr
                 if s == best:
                     face_out[y, x] = fc
-                    draw_out[y, x] = dr
+                    if want_draw:
+                        draw_out[y, x] = dr
 
 
 @pjit

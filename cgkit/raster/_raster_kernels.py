@@ -88,6 +88,25 @@ def _owned(a, b):
     return a > 0 or (a == 0 and b < 0)
 
 
+#: Bounding-box width (pixels, minus one) from which one-sample rows are walked as exact spans.
+SPAN_MIN = 4
+
+
+@jit(inline="always")
+def _span(r, step, k0, k1):
+    """Intersect ``[k0, k1]`` with the integers k where the edge value ``r + k step >= 0``."""
+    if step > 0:
+        if r < 0:
+            k0 = max(k0, -(r // step))  # ceil(-r / step)
+    elif step < 0:
+        if r < 0:
+            return k0, k0 - 1
+        k1 = min(k1, r // (-step))
+    elif r < 0:
+        return k0, k0 - 1
+    return k0, k1
+
+
 @pjit
 def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height, ts, ntx,
                   sox, soy, sfx, sfy, mode, fresh, id_base, depth_buf, id_buf):
@@ -179,6 +198,30 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
             step1 = a1 << SUBPIXEL_BITS
             step2 = a2 << SUBPIXEL_BITS
             tid = np.int32(t + id_base)
+            if mode == 0 and px1 - px0 >= SPAN_MIN:
+                # the covered span of each row (per sample) follows exactly from the three edge
+                # functions (integer division); its samples need only the depth test
+                n = px1 - px0 + 1
+                for py in range(py0, py1 + 1):
+                    yf = py << SUBPIXEL_BITS
+                    xf = px0 << SUBPIXEL_BITS
+                    r0 = a0 * xf + b0_ * yf + c0
+                    r1 = a1 * xf + b1_ * yf + c1
+                    r2 = a2 * xf + b2_ * yf + c2
+                    row = (py - ty0) * tw - tx0 + px0
+                    for s in range(ns):
+                        k0, k1 = _span(r0 + e0s[s], step0, 0, n - 1)
+                        k0, k1 = _span(r1 + e1s[s], step1, k0, k1)
+                        k0, k1 = _span(r2 + e2s[s], step2, k0, k1)
+                        cx = sfx[s]
+                        dy = pb * (py + sfy[s])  # the depth below is summed in the per-sample path's order
+                        for k in range(k0, k1 + 1):
+                            d = np.float32(pa * (px0 + k + cx) + dy + pc)
+                            q = (row + k) * ns + s
+                            if d < zb[q]:
+                                zb[q] = d
+                                ib[q] = tid
+                continue
             for py in range(py0, py1 + 1):
                 yf = py << SUBPIXEL_BITS
                 xf = px0 << SUBPIXEL_BITS

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -29,23 +30,27 @@ class Framebuffer:
     depth : ndarray, shape (H, W), float32
         ``(1 - z_ndc) / 2`` (OpenGL's window depth), clear value 1.0. With
         several samples per pixel: the minimum over the pixel's samples.
-    triangle_id : ndarray, shape (H, W), int64
+    triangle_id : ndarray, shape (H, W), int32
         Face index (within its draw call) of the visible surface, -1 where
         nothing is drawn. With several samples: the face of the sample with
         the minimum depth (ties: the lowest sample index), i.e. the sample
         ``depth`` reports; -1 only where no sample is covered.
-    draw_id : ndarray, shape (H, W), int64
+    draw_id : ndarray, shape (H, W), int32
         Index of the draw call of ``triangle_id`` (-1 where nothing is drawn).
+        For a single draw call it is derived from ``triangle_id`` on first
+        access (the render spends no pass on it).
     sample_offsets : ndarray, shape (S, 2), float64
         The sample positions within a pixel (see :func:`sample_pattern`).
     antialias : str
         ``'none'`` (one sample), ``'msaa'`` or ``'ssaa'``.
     sample_depth : ndarray, shape (H, W, S), float32, or None
         Per-sample depth (None with one sample).
-    sample_triangle_id, sample_draw_id : ndarray, shape (H, W, S), int64, or None
+    sample_triangle_id, sample_draw_id : ndarray, shape (H, W, S), int32, or None
         Per-sample face and draw-call ids (None with one sample;
         ``sample_draw_id`` is also None for a single draw call, where every
         covered sample belongs to draw 0 and storing it would cost a pass).
+        For a single draw call ``sample_triangle_id`` is derived from the
+        visibility buffer's record ids on first access.
     sample_color : ndarray, shape (H, W, S, C), float32, or None
         Per-sample color before the resolve: always for SSAA; for MSAA only
         when a non-box resolve filter needed it; else None (MSAA with the box
@@ -55,13 +60,33 @@ class Framebuffer:
     color: np.ndarray
     depth: np.ndarray
     triangle_id: np.ndarray
-    draw_id: np.ndarray
     sample_offsets: np.ndarray
     antialias: str = "none"
     sample_depth: np.ndarray | None = None
-    sample_triangle_id: np.ndarray | None = None
     sample_draw_id: np.ndarray | None = None
     sample_color: np.ndarray | None = None
+    _draw_id: np.ndarray | None = dataclasses.field(default=None, repr=False)
+    _sample_triangle_id: np.ndarray | None = dataclasses.field(default=None, repr=False)
+    _sample_records: np.ndarray | None = dataclasses.field(default=None, repr=False)
+    _record_face: np.ndarray | None = dataclasses.field(default=None, repr=False)
+
+    @functools.cached_property
+    def sample_triangle_id(self) -> np.ndarray | None:
+        """(H, W, S) int32 per-sample face ids (-1 where empty), or None with one sample."""
+        if self._sample_triangle_id is not None or self._sample_records is None:
+            return self._sample_triangle_id
+        rec = self._sample_records
+        faces = np.full(rec.shape, -1, np.int32)
+        hit = rec >= 0
+        faces[hit] = self._record_face[rec[hit]]
+        return faces
+
+    @functools.cached_property
+    def draw_id(self) -> np.ndarray:
+        """(H, W) int32 draw-call index of ``triangle_id`` (-1 where nothing is drawn)."""
+        if self._draw_id is not None:
+            return self._draw_id
+        return np.where(self.triangle_id >= 0, np.int32(0), np.int32(-1)).astype(np.int32)
 
     @property
     def width(self) -> int:

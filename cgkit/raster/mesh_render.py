@@ -7,8 +7,8 @@ import numpy as np
 from .._validate import as_faces, as_points, check_choice
 from ..mesh.normals import vertex_normals
 from ..transform import Camera
-from . import _mesh_kernels as M
 from .pipeline import DrawCall, render
+from .programs import depth_program, headlight_program, normal_program
 
 __all__ = ["MODES", "render_mesh"]
 
@@ -39,7 +39,9 @@ def render_mesh(vertices, faces, camera, *, width, height, samples=1, mode="norm
         fragment's depth ``(1 - z_ndc) / 2`` in all three channels.
         ``'shaded'``: grey ``0.1 + 0.7 max(0, N.L) + 0.2 max(0, N.H)^32``
         with a head light, ``L = H =`` the unit vector from the surface point
-        to ``camera.eye``.
+        to ``camera.eye``. Each mode is a built-in
+        :class:`~cgkit.raster.programs.FragmentProgram`, shaded inside the
+        deferred kernel (no fragment arrays).
     normals : array_like, shape (N, 3), optional
         Per-vertex normals (in the same space as ``vertices``); default
         :func:`cgkit.mesh.vertex_normals` with
@@ -77,8 +79,7 @@ def render_mesh(vertices, faces, camera, *, width, height, samples=1, mode="norm
         eye = (np.linalg.inv(np.asarray(model, dtype=np.float64)) @ np.append(eye, 1.0))
         eye = np.ascontiguousarray(eye[:3] / eye[3])
     if mode == "depth":
-        def fragment(frags):
-            return np.repeat(frags.depth[:, None], 3, axis=1)
+        fragment = depth_program()
         attrs = {}
     else:
         if normals is None:
@@ -88,16 +89,7 @@ def render_mesh(vertices, faces, camera, *, width, height, samples=1, mode="norm
             if n.shape[0] != v.shape[0]:
                 raise ValueError(f"`normals` must have one row per vertex ({v.shape[0]}); got {n.shape[0]}")
         attrs = {"normal": n}
-        if mode == "normal":
-            def fragment(frags):
-                out = np.empty((len(frags), 3))
-                M.normal_color_kernel(n, f, frags.triangle_id, frags.barycentric, out)
-                return out
-        else:
-            def fragment(frags):
-                out = np.empty((len(frags), 3))
-                M.headlight_kernel(n, v, f, frags.triangle_id, frags.barycentric, eye, out)
-                return out
+        fragment = normal_program(n) if mode == "normal" else headlight_program(n, v, eye)
     if not isinstance(cull_backfaces, (bool, np.bool_)):
         raise TypeError(f"`cull_backfaces` must be a bool; got {type(cull_backfaces).__name__}")
     draw = DrawCall._trusted(v, f, mvp, fragment, attrs, cull_backfaces)  # validated above

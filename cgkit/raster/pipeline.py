@@ -23,6 +23,7 @@ import numpy as np
 
 from .._validate import as_faces, as_matrix, as_points, as_positive_int, check_choice, check_finite
 from .framebuffer import Framebuffer
+from .programs import FragmentProgram
 from .reconstruct import resolve
 from .samples import sample_pattern
 from .setup import MAX_RESOLUTION, triangle_setup
@@ -80,6 +81,8 @@ class DrawCall:
             set_(self, "transform", as_matrix("transform", self.transform))
         if self.fragment is not None and not callable(self.fragment):
             raise TypeError(f"`fragment` must be callable or None; got {type(self.fragment).__name__}")
+        if isinstance(self.fragment, FragmentProgram):
+            self.fragment.check_draw(v.shape[0])
         if not isinstance(self.attributes, Mapping):
             raise TypeError(f"`attributes` must be a mapping of names to (N, k) arrays; got "
                             f"{type(self.attributes).__name__}")
@@ -246,22 +249,25 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
         base += g.n_records
 
     # ids: record -> (draw, face); per pixel the nearest sample
-    if len(geoms) == 1:
-        rec_face = geoms[0].rec_face
-    else:
-        rec_face = np.concatenate([g.rec_face for g in geoms] + [np.empty(0, np.int32)])
-    bases_arr = np.array(bases + [base], np.int64)
     one = s == 1
-    shape = (0, 0, 0) if one else (h, w, s)
-    if one:
-        depth = depth_buf[:, :, 0]
-    else:
-        depth = np.empty((h, w), np.float32)
-    sample_face = np.empty(shape, np.int64)
-    sample_draw = np.empty(shape if len(geoms) > 1 else (0, 0, 0), np.int64)
-    tri = np.empty((h, w), np.int64)
-    drw = np.empty((h, w), np.int64)
-    F.resolve_ids_kernel(id_buf, depth_buf, rec_face, bases_arr, sample_face, sample_draw, tri, drw, depth)
+    single = len(geoms) == 1
+    # one draw call shaded by a program, one sample or MSAA: its pass writes the pixel ids too
+    fused_ids = (single and isinstance(draws[0].fragment, FragmentProgram) and ch == FragmentProgram.channels
+                 and mode in ("none", "msaa"))
+    depth = depth_buf[:, :, 0] if one else np.empty((h, w), np.float32)
+    tri = np.empty((h, w), np.int32)
+    drw = None if single else np.empty((h, w), np.int32)  # one draw call: derived from tri on access
+    # per-sample ids: for one draw call derived from the record ids on access
+    sample_face = np.empty((0, 0, 0) if one or single else (h, w, s), np.int32)
+    sample_draw = np.empty((h, w, s) if not one and len(geoms) > 1 else (0, 0, 0), np.int32)
+    if not fused_ids:
+        if single:
+            rec_face = geoms[0].rec_face
+        else:
+            rec_face = np.concatenate([g.rec_face for g in geoms] + [np.empty(0, np.int32)])
+        bases_arr = np.array(bases + [base], np.int64)
+        F.resolve_ids_kernel(id_buf, depth_buf, rec_face, bases_arr, sample_face, sample_draw, tri,
+                             np.empty((0, 0), np.int32) if drw is None else drw, depth)
 
     # deferred shading, one fragment call per draw call
     sample_color = None
@@ -273,7 +279,8 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
         if not draws or mode == "msaa":
             target[:] = clear32
     for k, (d, g) in enumerate(zip(draws, geoms)):
-        shade_draw(k, d, g, bases[k], id_buf, offsets, mode, ch, clear, target, filter_is_box=box)
+        shade_draw(k, d, g, bases[k], id_buf, depth_buf, offsets, mode, ch, clear, target, filter_is_box=box,
+                   ids=(tri, depth) if fused_ids else None)
 
     if mode == "none":
         color = target[:, :, 0, :]
@@ -286,9 +293,11 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
         sample_color = target
         color = resolve(target, offsets, filter, filter_radius)
     return Framebuffer(
-        color=np.ascontiguousarray(color, dtype=np.float32), depth=depth, triangle_id=tri, draw_id=drw,
+        color=np.ascontiguousarray(color, dtype=np.float32), depth=depth, triangle_id=tri, _draw_id=drw,
         sample_offsets=offsets, antialias=mode,
-        sample_depth=None if one else depth_buf, sample_triangle_id=None if one else sample_face,
+        sample_depth=None if one else depth_buf, _sample_triangle_id=None if one or single else sample_face,
+        _sample_records=id_buf if not one and single else None,
+        _record_face=geoms[0].rec_face if not one and single else None,
         sample_draw_id=None if one or len(geoms) < 2 else sample_draw, sample_color=sample_color)
 
 

@@ -6,7 +6,9 @@ from __future__ import annotations
 import numpy as np
 
 from . import _fragment_kernels as F
+from . import _program_kernels as P
 from .fragments import Fragments
+from .programs import FragmentProgram
 
 __all__ = ["shade_draw"]
 
@@ -39,16 +41,27 @@ def _colors(draw, frags, channels, k):
     return np.ascontiguousarray(c)
 
 
-def shade_draw(k, draw, geometry, lo, id_buf, offsets, antialias, channels, clear, target, filter_is_box=True):
+def shade_draw(k, draw, geometry, lo, id_buf, depth_buf, offsets, antialias, channels, clear, target,
+               filter_is_box=True, ids=None):
     """Shade the visible samples of draw call ``k`` (records ``[lo, lo + T)``) into ``target``.
 
     ``target`` is (H*W, C) pixel colors for MSAA with the box filter
     (accumulated with weight coverage/S), else (H, W, S, C) sample colors
     (one sample, SSAA, MSAA with another filter). Uncovered samples of a
-    (H, W, S, C) target receive ``clear`` (except for MSAA).
+    (H, W, S, C) target receive ``clear`` (except for MSAA). ``ids``, only
+    for a single draw call shaded by a :class:`FragmentProgram` with one
+    sample or MSAA: ``(face_out, depth_out)`` (H, W), which receive the
+    per-pixel face ids (and, for MSAA, the minimum sample depth) in the same
+    pass.
     """
     h, w, s = id_buf.shape
     hi = lo + geometry.n_records
+    if isinstance(draw.fragment, FragmentProgram) and channels == FragmentProgram.channels:
+        _shade_program(draw.fragment, geometry, lo, hi, id_buf, depth_buf, offsets, antialias, clear, target,
+                       filter_is_box, ids)
+        return
+    if ids is not None:
+        raise ValueError("`ids` are only written by the program path")
     if antialias == "msaa" and s > 1:
         counts = np.empty((h, w), np.int64)
         F.msaa_count_kernel(id_buf, lo, hi, counts)
@@ -115,3 +128,24 @@ def shade_draw(k, draw, geometry, lo, id_buf, offsets, antialias, channels, clea
             F.msaa_sample_colors_kernel(id_buf, lo, hi, offs, rec, colors, target)
     else:
         F.gather_colors_kernel(id_buf, lo, hi, offs, colors, clear, target)
+
+
+def _shade_program(prog, g, lo, hi, id_buf, depth_buf, offsets, antialias, clear, target, filter_is_box, ids):
+    """A :class:`FragmentProgram` shaded inside the deferred pass (no fragment arrays)."""
+    h, w, s = id_buf.shape
+    sfx = np.ascontiguousarray(offsets[:, 0])
+    sfy = np.ascontiguousarray(offsets[:, 1])
+    geo = (g.rec_face, g.rec_map, g.rec_xy, g.faces, g.vscr, g.side_clip, g.side_map, w, h)
+    prog_args = (prog.kind, prog.params, prog.normals, prog.positions)
+    no_ids = np.empty((0, 0), np.int32)
+    if antialias == "msaa" and s > 1:
+        face_out, depth_out = ids if ids is not None else (no_ids, np.empty((0, 0), np.float32))
+        if filter_is_box:
+            P.program_msaa_kernel(id_buf, depth_buf, lo, hi, sfx, sfy, *geo, *prog_args, False, target,
+                                  np.empty((0, 0, 0, 3), np.float32), face_out, depth_out)
+        else:
+            P.program_msaa_kernel(id_buf, depth_buf, lo, hi, sfx, sfy, *geo, *prog_args, True,
+                                  np.empty((0, 3), np.float32), target, face_out, depth_out)
+    else:
+        P.program_samples_kernel(id_buf, lo, hi, sfx, sfy, *geo, *prog_args, np.ascontiguousarray(clear), target,
+                                 no_ids if ids is None else ids[0])

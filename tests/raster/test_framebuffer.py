@@ -18,7 +18,7 @@ def test_buffers_are_y_up_and_image_is_top_row_first():
     fb = _fb()
     assert fb.color.shape == (4, 4, 3) and fb.color.dtype == np.float32
     assert fb.depth.shape == (4, 4) and fb.depth.dtype == np.float32
-    assert fb.triangle_id.dtype == np.int64 and fb.draw_id.dtype == np.int64
+    assert fb.triangle_id.dtype == np.int32 and fb.draw_id.dtype == np.int32
     # row 0 is the bottom row: the hypotenuse x + 2y = 4 passes x = 3 at the row's centers
     np.testing.assert_array_equal(fb.triangle_id[0], [0, 0, 0, -1])
     assert (fb.triangle_id[2:] == -1).all()
@@ -32,7 +32,7 @@ def test_buffers_are_y_up_and_image_is_top_row_first():
 def test_multisample_buffers():
     fb = _fb(4)
     assert fb.sample_depth.shape == (4, 4, 4) and fb.sample_depth.dtype == np.float32
-    assert fb.sample_triangle_id.shape == (4, 4, 4) and fb.sample_triangle_id.dtype == np.int64
+    assert fb.sample_triangle_id.shape == (4, 4, 4) and fb.sample_triangle_id.dtype == np.int32
     assert fb.sample_draw_id is None  # one draw call: all covered samples are draw 0
     assert fb.sample_color is None  # MSAA with the box resolve keeps no sample colors
     np.testing.assert_array_equal(fb.image("sample_depth"), fb.sample_depth[::-1])

@@ -1,0 +1,541 @@
+"""Numba kernels of the built-in fragment programs (:mod:`cgkit.raster.programs`).
+
+A program is shaded inside the deferred pass itself: the kernel walks the
+visibility buffer, evaluates each visible fragment (perspective-correct
+barycentrics, depth) and writes its color straight into the target, so no
+fragment arrays are built. The per-fragment reference (the program called
+with a :class:`Fragments` batch) runs the very same ``_shade``.
+
+Private: no validation here.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._numba import jit, pjit, prange
+from ._fragment_kernels import _first_occurrence, _fragment, _record_samples
+
+#: Program kinds.
+NORMAL = 0
+DEPTH = 1
+HEADLIGHT = 2
+
+# Layout of the float64 parameter vector of a head-light program.
+P_COLOR = 0       # 3 values: base color
+P_AMBIENT = 3
+P_DIFFUSE = 4
+P_SPECULAR = 5
+P_SHININESS = 6
+P_TWO_SIDED = 7   # 1.0: |N.L|, 0.0: max(0, N.L)
+P_CLIP = 8        # 1.0: clamp the color to [0, 1]
+P_EYE = 9         # 3 values: eye position (the space of ``positions``)
+N_PARAMS = 12
+
+
+@jit(inline="always")
+def _interp3(values, a, b, c, b0, b1, b2):
+    return (b0 * values[a, 0] + b1 * values[b, 0] + b2 * values[c, 0],
+            b0 * values[a, 1] + b1 * values[b, 1] + b2 * values[c, 1],
+            b0 * values[a, 2] + b1 * values[b, 2] + b2 * values[c, 2])
+
+
+@jit(inline="always")
+def _power(d, e, ie):
+    """``d ** e`` for ``d > 0``; by repeated squaring when ``e`` is a small integer ``ie >= 0``."""
+    if ie < 0:
+        return d ** e
+    r = 1.0
+    base = d
+    while ie > 0:
+        if ie & 1:
+            r *= base
+        base *= base
+        ie >>= 1
+    return r
+
+
+@jit(inline="always")
+def _light(kind, params, ie, nx, ny, nz, px, py, pz, depth):
+    """The (r, g, b) color of a fragment with interpolated normal ``n``, position ``p``
+    and depth (see :mod:`cgkit.raster.programs`)."""
+    if kind == DEPTH:
+        return depth, depth, depth
+    nn = np.sqrt(nx * nx + ny * ny + nz * nz)
+    if kind == NORMAL:
+        s = 0.5 / nn if nn > 0.0 else 0.0
+        return nx * s + 0.5, ny * s + 0.5, nz * s + 0.5
+    lx = params[P_EYE] - px
+    ly = params[P_EYE + 1] - py
+    lz = params[P_EYE + 2] - pz
+    ln = np.sqrt(lx * lx + ly * ly + lz * lz)
+    d = 0.0
+    if nn > 0.0 and ln > 0.0:
+        d = (nx * lx + ny * ly + nz * lz) / (nn * ln)
+        if params[P_TWO_SIDED] != 0.0:
+            d = abs(d)
+        elif d < 0.0:
+            d = 0.0
+    lit = params[P_AMBIENT] + params[P_DIFFUSE] * d
+    spec = params[P_SPECULAR] * _power(d, params[P_SHININESS], ie) if d > 0.0 else 0.0
+    r = params[P_COLOR] * lit + spec
+    g = params[P_COLOR + 1] * lit + spec
+    bl = params[P_COLOR + 2] * lit + spec
+    if params[P_CLIP] != 0.0:
+        r = min(max(r, 0.0), 1.0)
+        g = min(max(g, 0.0), 1.0)
+        bl = min(max(bl, 0.0), 1.0)
+    return r, g, bl
+
+
+@jit(inline="always")
+def _int_exponent(params):
+    """The shininess as a small integer (for repeated squaring), or -1."""
+    e = params[P_SHININESS]
+    if e >= 0.0 and e <= 1024.0 and e == np.floor(e):
+        return np.int64(e)
+    return np.int64(-1)
+
+
+@jit(inline="always")
+def _shade(kind, params, ie, normals, positions, faces, f, b0, b1, b2, depth):
+    """The color of one fragment of face ``f`` with barycentrics ``b`` (reference path)."""
+    if kind == DEPTH:
+        return depth, depth, depth
+    a = faces[f, 0]
+    b = faces[f, 1]
+    c = faces[f, 2]
+    nx, ny, nz = _interp3(normals, a, b, c, b0, b1, b2)
+    px = py = pz = 0.0
+    if kind == HEADLIGHT:
+        px, py, pz = _interp3(positions, a, b, c, b0, b1, b2)
+    return _light(kind, params, ie, nx, ny, nz, px, py, pz, depth)
+
+
+@pjit
+def program_fragments_kernel(kind, params, normals, positions, faces, face, bary, depth, out):
+    """Reference path: ``out[i]`` is the program's color of fragment ``i`` of a batch."""
+    ie = _int_exponent(params)
+    for i in prange(face.shape[0]):
+        r, g, b = _shade(kind, params, ie, normals, positions, faces, face[i], bary[i, 0], bary[i, 1], bary[i, 2],
+                         depth[i])
+        out[i, 0] = r
+        out[i, 1] = g
+        out[i, 2] = b
+
+
+# Per-row cache of the record being shaded (consecutive samples mostly share one):
+# [0:12] x, y, depth, 1/w of its three screen vertices, [12] 1 / area,
+# [13:22] the face's three normals, [22:31] its three positions.
+_CACHE = 31
+
+
+@jit(inline="always")
+def _load_record(t, kind, rec_face, rec_map, faces, vscr, normals, positions, cache):
+    """Fill ``cache`` for record ``t``; True if its fragments can take the fast path
+    (an unclipped record with non-zero unsnapped area)."""
+    f = rec_face[t]
+    m = rec_map[t]
+    if m >= 0:
+        return False
+    v0 = faces[f, 0]
+    v1 = faces[f, 1] if m == -1 else faces[f, 2]
+    v2 = faces[f, 2] if m == -1 else faces[f, 1]
+    for j in range(4):
+        cache[j] = vscr[v0, j]
+        cache[4 + j] = vscr[v1, j]
+        cache[8 + j] = vscr[v2, j]
+    x0, y0, x1, y1, x2, y2 = cache[0], cache[1], cache[4], cache[5], cache[8], cache[9]
+    area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+    if area == 0.0:
+        return False
+    cache[12] = 1.0 / area
+    if kind != DEPTH:
+        for k in range(3):
+            v = faces[f, k]
+            for j in range(3):
+                cache[13 + 3 * k + j] = normals[v, j]
+                if kind == HEADLIGHT:
+                    cache[22 + 3 * k + j] = positions[v, j]
+    return True
+
+
+@jit(inline="always")
+def _cached_color(kind, params, ie, m, cache, px, py):
+    """``(ok, r, g, b)`` of the cached record's fragment at (px, py): the first attempt of
+    :func:`._fragment_kernels._fragment`, evaluated with the same expressions; ``ok``
+    False where that attempt fails (the caller then takes the full path)."""
+    x0, y0, d0, w0 = cache[0], cache[1], cache[2], cache[3]
+    x1, y1, d1, w1 = cache[4], cache[5], cache[6], cache[7]
+    x2, y2, d2, w2 = cache[8], cache[9], cache[10], cache[11]
+    ia = cache[12]
+    l0 = ((x2 - x1) * (py - y1) - (y2 - y1) * (px - x1)) * ia
+    l1 = ((x0 - x2) * (py - y2) - (y0 - y2) * (px - x2)) * ia
+    l2 = 1.0 - l0 - l1
+    q0 = l0 * w0
+    q1 = l1 * w1
+    q2 = l2 * w2
+    qs = q0 + q1 + q2
+    if not (qs > 0.0 and np.isfinite(qs)):
+        return False, 0.0, 0.0, 0.0
+    iq = 1.0 / qs
+    s0 = q0 * iq
+    s1 = q1 * iq
+    s2 = q2 * iq
+    depth = l0 * d0 + l1 * d1 + l2 * d2
+    if m == -1:
+        b0, b1, b2 = s0, s1, s2
+    else:
+        b0, b1, b2 = s0, s2, s1
+    nx = ny = nz = px_ = py_ = pz_ = 0.0
+    if kind != DEPTH:
+        nx = b0 * cache[13] + b1 * cache[16] + b2 * cache[19]
+        ny = b0 * cache[14] + b1 * cache[17] + b2 * cache[20]
+        nz = b0 * cache[15] + b1 * cache[18] + b2 * cache[21]
+        if kind == HEADLIGHT:
+            px_ = b0 * cache[22] + b1 * cache[25] + b2 * cache[28]
+            py_ = b0 * cache[23] + b1 * cache[26] + b2 * cache[29]
+            pz_ = b0 * cache[24] + b1 * cache[27] + b2 * cache[30]
+    r, g, b = _light(kind, params, ie, nx, ny, nz, px_, py_, pz_, depth)
+    return True, r, g, b
+
+
+@jit(inline="always")
+def _full_color(t, px, py, kind, params, ie, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map, hw, hh,
+                normals, positions, bary, dep, fc, dummy):
+    """The color of record ``t``'s fragment at (px, py) through the general fragment evaluation."""
+    _fragment(np.int64(0), np.int64(t), px, py, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map,
+              hw, hh, False, bary, dep, fc, dummy, dummy)
+    return _shade(kind, params, ie, normals, positions, faces, fc[0], bary[0, 0], bary[0, 1], bary[0, 2], dep[0])
+
+
+@jit(inline="always")
+def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, rgb, ok, dd, lit, sp, bs):
+    """Colors of the cached record's fragments at ``(xs + k + cx, py)``, k < n, into
+    ``rgb[k]``, with the expressions of :func:`_cached_color` (bit-identical), in
+    branch-free loops the compiler vectorizes. ``ok[k]`` False where the fast
+    evaluation fails (the caller then takes the full path for that fragment)."""
+    x0, y0, d0, w0 = cache[0], cache[1], cache[2], cache[3]
+    x1, y1, d1, w1 = cache[4], cache[5], cache[6], cache[7]
+    x2, y2, d2, w2 = cache[8], cache[9], cache[10], cache[11]
+    ia = cache[12]
+    # barycentric weights of the face's vertices 1 and 2 from the record's s1, s2
+    wa = 0.0 if m != -1 else 1.0
+    wb = 1.0 - wa
+    two_sided = params[P_TWO_SIDED] != 0.0
+    if kind == DEPTH:
+        for k in range(n):
+            px = xs + k + cx
+            l0 = ((x2 - x1) * (py - y1) - (y2 - y1) * (px - x1)) * ia
+            l1 = ((x0 - x2) * (py - y2) - (y0 - y2) * (px - x2)) * ia
+            l2 = 1.0 - l0 - l1
+            qs = l0 * w0 + l1 * w1 + l2 * w2
+            ok[k] = qs > 0.0 and qs < np.inf
+            depth = l0 * d0 + l1 * d1 + l2 * d2
+            rgb[k, 0] = depth
+            rgb[k, 1] = depth
+            rgb[k, 2] = depth
+        return
+    for k in range(n):
+        px = xs + k + cx
+        l0 = ((x2 - x1) * (py - y1) - (y2 - y1) * (px - x1)) * ia
+        l1 = ((x0 - x2) * (py - y2) - (y0 - y2) * (px - x2)) * ia
+        l2 = 1.0 - l0 - l1
+        q0 = l0 * w0
+        q1 = l1 * w1
+        q2 = l2 * w2
+        qs = q0 + q1 + q2
+        ok[k] = qs > 0.0 and qs < np.inf
+        iq = 1.0 / qs
+        b0 = q0 * iq
+        s1 = q1 * iq
+        s2 = q2 * iq
+        b1 = wa * s1 + wb * s2
+        b2 = wa * s2 + wb * s1
+        nx = b0 * cache[13] + b1 * cache[16] + b2 * cache[19]
+        ny = b0 * cache[14] + b1 * cache[17] + b2 * cache[20]
+        nz = b0 * cache[15] + b1 * cache[18] + b2 * cache[21]
+        nn = np.sqrt(nx * nx + ny * ny + nz * nz)
+        if kind == NORMAL:
+            sc = 0.5 / nn
+            sc = sc if nn > 0.0 else 0.0
+            rgb[k, 0] = nx * sc + 0.5
+            rgb[k, 1] = ny * sc + 0.5
+            rgb[k, 2] = nz * sc + 0.5
+        else:
+            ppx = b0 * cache[22] + b1 * cache[25] + b2 * cache[28]
+            ppy = b0 * cache[23] + b1 * cache[26] + b2 * cache[29]
+            ppz = b0 * cache[24] + b1 * cache[27] + b2 * cache[30]
+            lx = params[P_EYE] - ppx
+            ly = params[P_EYE + 1] - ppy
+            lz = params[P_EYE + 2] - ppz
+            ln = np.sqrt(lx * lx + ly * ly + lz * lz)
+            dv = (nx * lx + ny * ly + nz * lz) / (nn * ln)
+            dv = abs(dv) if two_sided else max(dv, 0.0)
+            d = dv if (nn > 0.0 and ln > 0.0) else 0.0
+            dd[k] = d
+            lit[k] = params[P_AMBIENT] + params[P_DIFFUSE] * d
+    if kind != HEADLIGHT:
+        return
+    # specular d^shininess: repeated squaring (as _power) as whole-span passes
+    if ie < 0:
+        for k in range(n):
+            sp[k] = dd[k] ** params[P_SHININESS]
+    else:
+        for k in range(n):
+            sp[k] = 1.0
+            bs[k] = dd[k]
+        e = ie
+        while e > 0:
+            if e & 1:
+                for k in range(n):
+                    sp[k] *= bs[k]
+            for k in range(n):
+                bs[k] *= bs[k]
+            e >>= 1
+    spec_w = params[P_SPECULAR]
+    c0 = params[P_COLOR]
+    c1 = params[P_COLOR + 1]
+    c2 = params[P_COLOR + 2]
+    clip = params[P_CLIP] != 0.0
+    for k in range(n):
+        spec = spec_w * sp[k] if dd[k] > 0.0 else 0.0
+        r = c0 * lit[k] + spec
+        g = c1 * lit[k] + spec
+        b = c2 * lit[k] + spec
+        if clip:
+            r = min(max(r, 0.0), 1.0)
+            g = min(max(g, 0.0), 1.0)
+            b = min(max(b, 0.0), 1.0)
+        rgb[k, 0] = r
+        rgb[k, 1] = g
+        rgb[k, 2] = b
+
+
+@pjit
+def program_samples_kernel(id_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map,
+                           width, height, kind, params, normals, positions, clear, out, face_out):
+    """Shade every sample whose record lies in ``[lo, hi)`` into ``out`` (H, W, S, 3) at
+    the sample position (one sample per pixel, SSAA); ``clear`` where no record
+    covers a sample; samples of other draw calls untouched. A (H, W) ``face_out``
+    (one sample, one draw call) also receives each pixel's face id, -1 if empty.
+    With one sample, each row is walked as runs of one record, shaded by
+    :func:`_span_colors`."""
+    h, w, ns = id_buf.shape
+    hw = 0.5 * width
+    hh = 0.5 * height
+    ie = _int_exponent(params)
+    want_face = face_out.shape[0] > 0
+    for y in prange(h):
+        bary = np.empty((1, 3))
+        dep = np.empty(1)
+        fc = np.empty(1, np.int64)
+        dummy = np.empty((0, 3))
+        cache = np.empty(_CACHE)
+        if ns == 1:
+            rgb = np.empty((w, 3))
+            ok = np.empty(w, np.bool_)
+            dd = np.empty(w)
+            lit = np.empty(w)
+            sp = np.empty(w)
+            bs = np.empty(w)
+            cx = sfx[0]
+            py = y + sfy[0]
+            x = 0
+            while x < w:
+                t = id_buf[y, x, 0]
+                xe = x + 1
+                while xe < w and id_buf[y, xe, 0] == t:
+                    xe += 1
+                if t < 0:
+                    for xx in range(x, xe):
+                        out[y, xx, 0, 0] = clear[0]
+                        out[y, xx, 0, 1] = clear[1]
+                        out[y, xx, 0, 2] = clear[2]
+                    if want_face:
+                        for xx in range(x, xe):
+                            face_out[y, xx] = -1
+                elif t >= lo and t < hi:
+                    r = t - lo
+                    n = xe - x
+                    if _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache):
+                        _span_colors(kind, params, ie, rec_map[r], cache, x, n, py, cx, rgb, ok, dd, lit, sp, bs)
+                    else:
+                        ok[:n] = False
+                    for k in range(n):
+                        out[y, x + k, 0, 0] = rgb[k, 0]
+                        out[y, x + k, 0, 1] = rgb[k, 1]
+                        out[y, x + k, 0, 2] = rgb[k, 2]
+                    for k in range(n):
+                        if not ok[k]:
+                            cr, cg, cb = _full_color(r, x + k + cx, py, kind, params, ie, rec_face, rec_map, rec_xy,
+                                                     faces, vscr, side_clip, side_map, hw, hh, normals, positions,
+                                                     bary, dep, fc, dummy)
+                            out[y, x + k, 0, 0] = cr
+                            out[y, x + k, 0, 1] = cg
+                            out[y, x + k, 0, 2] = cb
+                    if want_face:
+                        f = rec_face[r]
+                        for xx in range(x, xe):
+                            face_out[y, xx] = f
+                x = xe
+            continue
+        last = -1
+        fast = False
+        m = -1
+        for x in range(w):
+            for s in range(ns):
+                t = id_buf[y, x, s]
+                if t >= lo and t < hi:
+                    r = t - lo
+                    if r != last:
+                        last = r
+                        fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
+                        m = rec_map[r]
+                    px = x + sfx[s]
+                    py = y + sfy[s]
+                    ok = False
+                    cr = cg = cb = 0.0
+                    if fast:
+                        ok, cr, cg, cb = _cached_color(kind, params, ie, m, cache, px, py)
+                    if not ok:
+                        cr, cg, cb = _full_color(r, px, py, kind, params, ie, rec_face, rec_map, rec_xy, faces,
+                                                 vscr, side_clip, side_map, hw, hh, normals, positions, bary, dep,
+                                                 fc, dummy)
+                    out[y, x, s, 0] = cr
+                    out[y, x, s, 1] = cg
+                    out[y, x, s, 2] = cb
+                elif t < 0:
+                    out[y, x, s, 0] = clear[0]
+                    out[y, x, s, 1] = clear[1]
+                    out[y, x, s, 2] = clear[2]
+
+
+@jit(inline="always")
+def _nearest_sample(id_buf, depth_buf, y, x, ns):
+    """(depth, record) of pixel (x, y)'s minimum-depth sample (ties: the lowest index)."""
+    best = 0
+    bd = depth_buf[y, x, 0]
+    for s in range(1, ns):
+        d = depth_buf[y, x, s]
+        if d < bd:
+            bd = d
+            best = s
+    return bd, id_buf[y, x, best]
+
+
+@pjit
+def program_msaa_kernel(id_buf, depth_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, faces, vscr, side_clip,
+                        side_map, width, height, kind, params, normals, positions, per_sample, out_pixels,
+                        out_samples, face_out, depth_out):
+    """MSAA: shade once per (pixel, record in ``[lo, hi)``) at the centroid of the
+    record's covered samples. ``per_sample``: write the color to those samples of
+    ``out_samples`` (H, W, S, 3); else add ``coverage / S * color`` to
+    ``out_pixels`` (H*W, 3). Rows run in parallel; every pixel is one iteration's.
+
+    Runs of pixels whose samples all belong to one record are shaded as spans
+    (:func:`_span_colors`, at the centroid of all samples). With (H, W)
+    ``face_out`` and ``depth_out`` (one draw call) each pixel's minimum-depth
+    sample also gives its face id and depth, as ``resolve_ids_kernel`` does."""
+    h, w, ns = id_buf.shape
+    hw = 0.5 * width
+    hh = 0.5 * height
+    ie = _int_exponent(params)
+    want_ids = face_out.shape[0] > 0
+    sx_all = 0.0
+    sy_all = 0.0
+    for q in range(ns):
+        sx_all += sfx[q]
+        sy_all += sfy[q]
+    cxa = sx_all / ns
+    cya = sy_all / ns
+    for y in prange(h):
+        bary = np.empty((1, 3))
+        dep = np.empty(1)
+        fc = np.empty(1, np.int64)
+        dummy = np.empty((0, 3))
+        cache = np.empty(_CACHE)
+        rgb = np.empty((w, 3))
+        ok = np.empty(w, np.bool_)
+        dd = np.empty(w)
+        lit = np.empty(w)
+        sp = np.empty(w)
+        bs = np.empty(w)
+        if want_ids:
+            for x in range(w):
+                bd, t = _nearest_sample(id_buf, depth_buf, y, x, ns)
+                depth_out[y, x] = bd
+                face_out[y, x] = rec_face[t] if t >= 0 else -1
+        last = -1
+        fast = False
+        m = -1
+        x = 0
+        while x < w:
+            t = id_buf[y, x, 0]
+            xe = x
+            if not per_sample and t >= lo and t < hi:
+                # the run of pixels from x whose samples all hold record t
+                while xe < w:
+                    uniform = True
+                    for q in range(ns):
+                        if id_buf[y, xe, q] != t:
+                            uniform = False
+                            break
+                    if not uniform:
+                        break
+                    xe += 1
+            if xe > x:
+                r = t - lo
+                n = xe - x
+                last = r
+                m = rec_map[r]
+                fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
+                if fast:
+                    _span_colors(kind, params, ie, m, cache, x, n, y + cya, cxa, rgb, ok, dd, lit, sp, bs)
+                else:
+                    ok[:n] = False
+                for k in range(n):
+                    cr, cg, cb = rgb[k, 0], rgb[k, 1], rgb[k, 2]
+                    if not ok[k]:
+                        cr, cg, cb = _full_color(r, x + k + cxa, y + cya, kind, params, ie, rec_face, rec_map,
+                                                 rec_xy, faces, vscr, side_clip, side_map, hw, hh, normals,
+                                                 positions, bary, dep, fc, dummy)
+                    p = y * w + x + k
+                    out_pixels[p, 0] += cr
+                    out_pixels[p, 1] += cg
+                    out_pixels[p, 2] += cb
+                x = xe
+                continue
+            # a pixel with several records (or none of this draw call's): per record, at its centroid
+            p = y * w + x
+            for s in range(ns):
+                t = id_buf[y, x, s]
+                if t < lo or t >= hi or not _first_occurrence(id_buf, y, x, s, t):
+                    continue
+                cnt, sx, sy = _record_samples(id_buf, y, x, s, t, sfx, sfy)
+                r = t - lo
+                if r != last:
+                    last = r
+                    fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
+                    m = rec_map[r]
+                px = x + sx / cnt
+                py = y + sy / cnt
+                ok1 = False
+                cr = cg = cb = 0.0
+                if fast:
+                    ok1, cr, cg, cb = _cached_color(kind, params, ie, m, cache, px, py)
+                if not ok1:
+                    cr, cg, cb = _full_color(r, px, py, kind, params, ie, rec_face, rec_map, rec_xy, faces, vscr,
+                                             side_clip, side_map, hw, hh, normals, positions, bary, dep, fc, dummy)
+                if per_sample:
+                    for q in range(s, ns):
+                        if id_buf[y, x, q] == t:
+                            out_samples[y, x, q, 0] = cr
+                            out_samples[y, x, q, 1] = cg
+                            out_samples[y, x, q, 2] = cb
+                else:
+                    wt = cnt / ns
+                    out_pixels[p, 0] += wt * cr
+                    out_pixels[p, 1] += wt * cg
+                    out_pixels[p, 2] += wt * cb
+            x += 1
