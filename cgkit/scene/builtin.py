@@ -16,7 +16,7 @@ import numpy as np
 
 from .._validate import as_positive_int, as_vector
 from ..mesh import Mesh, icosphere, plane_grid, teapot, torus
-from ..raster import DrawCall, Framebuffer, render
+from ..raster import DrawCall, Framebuffer, headlight_program, render
 from ..transform import Camera, rotate_x, rotate_y, scale, transform_normals, transform_points, translate
 
 __all__ = ["SceneObject", "builtin_scene", "default_camera", "headlight_fragment", "render_scene"]
@@ -77,12 +77,16 @@ def headlight_fragment(color, eye, *, ambient=0.1, diffuse=0.7, specular=0.2, sh
 
 
 def _draw_call(obj: SceneObject, view_projection, eye) -> DrawCall:
+    """The object's draw call, shaded by the built-in head-light program (the same
+    formula as :func:`headlight_fragment`, run inside the deferred kernel)."""
     mesh = obj.mesh
     normals = mesh.normals if mesh.normals is not None and mesh.normal_faces is None else mesh.vertex_normals
-    return DrawCall(mesh.vertices, mesh.faces, transform=view_projection @ obj.model,
-                    fragment=headlight_fragment(obj.color, eye),
-                    attributes={"position": transform_points(obj.model, mesh.vertices),
-                                "normal": transform_normals(obj.model, normals)})
+    positions = transform_points(obj.model, mesh.vertices)
+    world_normals = transform_normals(obj.model, normals)
+    program = headlight_program(world_normals, positions, eye, color=obj.color, ambient=0.1, diffuse=0.7,
+                                specular=0.2, shininess=32.0, two_sided=True, clip=True)
+    return DrawCall(mesh.vertices, mesh.faces, transform=view_projection @ obj.model, fragment=program,
+                    attributes={"position": positions, "normal": world_normals})
 
 
 def render_scene(objects, camera: Camera, *, width: int, height: int, samples: int = 1,

@@ -49,3 +49,19 @@ def test_render_scene_rejects_bad_arguments():
         render_scene(builtin_scene(), cam, width=8, height=8, samples=2.0)
     with pytest.raises(ValueError, match="`color`"):
         headlight_fragment((1, 0), cam.eye)
+
+
+def test_scene_program_equals_the_numpy_headlight_fragment():
+    """The scene is shaded by the built-in program; swapping in the numpy
+    headlight_fragment (same attributes) gives the same picture."""
+    from cgkit.scene.builtin import _draw_call
+    cam = default_camera(40, 30)
+    objs = builtin_scene()
+    draws = [_draw_call(o, cam.view_projection, cam.eye) for o in objs]
+    ref_draws = [DrawCall(d.vertices, d.faces, d.transform, headlight_fragment(o.color, cam.eye), d.attributes)
+                 for d, o in zip(draws, objs)]
+    for samples in (1, 4):
+        fast = render(draws, width=40, height=30, samples=samples, clear_color=(0.02, 0.02, 0.03))
+        ref = render(ref_draws, width=40, height=30, samples=samples, clear_color=(0.02, 0.02, 0.03))
+        np.testing.assert_array_equal(fast.triangle_id, ref.triangle_id)
+        np.testing.assert_allclose(fast.color, ref.color, atol=1e-6)
