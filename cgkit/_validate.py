@@ -12,6 +12,8 @@ from typing import Iterable
 
 import numpy as np
 
+from ._validate_kernels import all_finite, int_range
+
 __all__ = [
     "as_points",
     "as_vector",
@@ -40,7 +42,7 @@ def check_finite(name: str, array) -> None:
         Floating-point array to check.
     """
     a = np.asarray(array)
-    if a.dtype.kind in "fc" and a.size and not np.isfinite(a).all():
+    if a.dtype.kind in "fc" and a.size and not all_finite(a):
         bad = np.argwhere(~np.isfinite(a))
         raise ValueError(
             f"`{name}` must be finite; got {len(bad)} non-finite value(s), first at index "
@@ -140,7 +142,7 @@ def as_faces(name: str, value, n_vertices: int | None = None, *, corners: int = 
         raise TypeError(f"`{name}` must hold integer indices; got dtype {a.dtype}")
     a = np.ascontiguousarray(a, dtype=np.int64)
     if a.size:
-        lo, hi = int(a.min()), int(a.max())
+        lo, hi = int_range(a)
         if lo < 0:
             raise ValueError(f"`{name}` holds a negative index ({lo})")
         if n_vertices is not None and hi >= n_vertices:

@@ -48,3 +48,25 @@ def test_scalar_int_choice_image_matrix():
     with pytest.raises(ValueError, match=r"`m` must have shape \(4, 4\)"):
         as_matrix("m", np.eye(3))
     check_finite("ok", np.array([1, 2]))
+
+
+def test_single_pass_helpers_match_numpy_on_large_arrays():
+    from cgkit._validate_kernels import MIN_SIZE, all_finite, int_range
+    rng = np.random.default_rng(5)
+    a = rng.normal(size=(MIN_SIZE + 7, 3)) * 1e300
+    a[5, 0] = 5e-324  # subnormal
+    a[6, 1] = np.finfo(np.float64).max
+    assert all_finite(a)
+    for bad in (np.nan, np.inf, -np.inf):
+        b = a.copy()
+        b[-1, 2] = bad
+        assert not all_finite(b)
+        with pytest.raises(ValueError, match=r"`b` must be finite; got 1 .*index \(65542, 2\)"):
+            check_finite("b", b)
+    f = rng.integers(0, 10**9, size=(MIN_SIZE + 1, 3))
+    assert int_range(f) == (int(f.min()), int(f.max()))
+    np.testing.assert_array_equal(as_faces("f", f, 10**9), f)
+    f[7, 1] = -2
+    assert int_range(f) == (-2, int(f.max()))
+    with pytest.raises(ValueError, match="negative index"):
+        as_faces("f", f)

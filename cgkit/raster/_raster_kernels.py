@@ -88,20 +88,35 @@ def _owned(a, b):
     return a > 0 or (a == 0 and b < 0)
 
 
-#: Bounding-box width (pixels, minus one) from which one-sample rows are walked as exact spans.
-SPAN_MIN = 4
+#: Bounding-box width (pixels, minus one) from which rows are walked as exact spans;
+#: narrower triangles test each sample.
+SPAN_MIN = 8  # one sample per pixel
+SPAN_MIN_MULTI = 16  # several samples: a span per sample and row
 
 
 @jit(inline="always")
 def _span(r, step, k0, k1):
-    """Intersect ``[k0, k1]`` with the integers k where the edge value ``r + k step >= 0``."""
+    """Intersect ``[k0, k1]`` with the integers k where the edge value ``r + k step >= 0``.
+
+    The bound comes from a floating-point quotient, then is corrected with exact
+    integer tests (the edge values are integers far below 2**53)."""
     if step > 0:
         if r < 0:
-            k0 = max(k0, -(r // step))  # ceil(-r / step)
+            k = np.int64(np.ceil(-r / step))
+            while r + k * step < 0:
+                k += 1
+            while k > 0 and r + (k - 1) * step >= 0:
+                k -= 1
+            k0 = max(k0, k)
     elif step < 0:
         if r < 0:
             return k0, k0 - 1
-        k1 = min(k1, r // (-step))
+        k = np.int64(np.floor(r / -step))
+        while r + k * step < 0:
+            k -= 1
+        while r + (k + 1) * step >= 0:
+            k += 1
+        k1 = min(k1, k)
     elif r < 0:
         return k0, k0 - 1
     return k0, k1
@@ -109,7 +124,7 @@ def _span(r, step, k0, k1):
 
 @pjit
 def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height, ts, ntx,
-                  sox, soy, sfx, sfy, mode, fresh, id_base, depth_buf, id_buf):
+                  sox, soy, sfx, sfy, mode, fresh, id_base, span_min, depth_buf, id_buf):
     """Visibility pass: per tile, rasterize its bin into a tile-local z-buffer.
 
     ``depth_buf`` (H, W, S) float32 and ``id_buf`` (H, W, S) int32 hold the
@@ -198,7 +213,7 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
             step1 = a1 << SUBPIXEL_BITS
             step2 = a2 << SUBPIXEL_BITS
             tid = np.int32(t + id_base)
-            if mode == 0 and px1 - px0 >= SPAN_MIN:
+            if mode == 0 and px1 - px0 >= span_min:
                 # the covered span of each row (per sample) follows exactly from the three edge
                 # functions (integer division); its samples need only the depth test
                 n = px1 - px0 + 1

@@ -381,11 +381,17 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
 
 @pjit
 def transform_kernel(vertices, m, out):
-    """``out[i] = m @ [v_i, 1]`` for (N, 3) ``vertices``, ``m @ v_i`` for (N, 4)."""
+    """``out[i] = m @ [v_i, 1]`` for (N, 3) ``vertices``, ``m @ v_i`` for (N, 4).
+
+    Returns the number of non-finite output values (the caller's validation)."""
     k = vertices.shape[1]
+    bad = 0
     for i in prange(vertices.shape[0]):
         for r in range(4):
             acc = m[r, 3] if k == 3 else 0.0
             for c in range(k):
                 acc += m[r, c] * vertices[i, c]
             out[i, r] = acc
+            if not np.isfinite(acc):
+                bad += 1
+    return bad

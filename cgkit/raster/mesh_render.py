@@ -8,7 +8,8 @@ from .._validate import as_faces, as_points, check_choice
 from ..mesh.normals import vertex_normals
 from ..transform import Camera
 from .pipeline import DrawCall, render
-from .programs import depth_program, headlight_program, normal_program
+from . import programs
+from .programs import depth_program
 
 __all__ = ["MODES", "render_mesh"]
 
@@ -89,7 +90,8 @@ def render_mesh(vertices, faces, camera, *, width, height, samples=1, mode="norm
             if n.shape[0] != v.shape[0]:
                 raise ValueError(f"`normals` must have one row per vertex ({v.shape[0]}); got {n.shape[0]}")
         attrs = {"normal": n}
-        fragment = normal_program(n) if mode == "normal" else headlight_program(n, v, eye)
+        # n and v are validated above
+        fragment = programs._normal(n) if mode == "normal" else programs._headlight(n, v, eye)
     if not isinstance(cull_backfaces, (bool, np.bool_)):
         raise TypeError(f"`cull_backfaces` must be a bool; got {type(cull_backfaces).__name__}")
     draw = DrawCall._trusted(v, f, mvp, fragment, attrs, cull_backfaces)  # validated above

@@ -116,9 +116,7 @@ class DrawCall:
         v = self.vertices
         m = np.eye(4) if self.transform is None else self.transform
         clip = np.empty((v.shape[0], 4))
-        if v.shape[0]:
-            transform_kernel(v, np.ascontiguousarray(m), clip)
-        if clip.size and not np.isfinite(clip).all():
+        if v.shape[0] and transform_kernel(v, np.ascontiguousarray(m), clip) > 0:
             check_finite("vertices (after `transform`)", clip)
         return clip
 

@@ -87,7 +87,11 @@ _EMPTY = np.zeros((0, 3))
 
 def normal_program(normals) -> FragmentProgram:
     """Color ``N * 0.5 + 0.5`` from per-vertex ``normals`` (N, 3)."""
-    n = as_points("normals", normals, 3)
+    return _normal(as_points("normals", normals, 3))
+
+
+def _normal(n) -> FragmentProgram:
+    """:func:`normal_program` for normals already validated (contiguous float64 (N, 3))."""
     return FragmentProgram(K.NORMAL, np.zeros(K.N_PARAMS), n, _EMPTY)
 
 
@@ -119,6 +123,14 @@ def headlight_program(normals, positions, eye, *, color=(1.0, 1.0, 1.0), ambient
     p = as_points("positions", positions, 3)
     if p.shape[0] != n.shape[0]:
         raise ValueError(f"`positions` must have one row per normal ({n.shape[0]}); got {p.shape[0]}")
+    return _headlight(n, p, eye, color=color, ambient=ambient, diffuse=diffuse, specular=specular,
+                      shininess=shininess, two_sided=two_sided, clip=clip)
+
+
+def _headlight(n, p, eye, *, color=(1.0, 1.0, 1.0), ambient=0.1, diffuse=0.7, specular=0.2, shininess=32.0,
+               two_sided=False, clip=False):
+    """:func:`headlight_program` for per-vertex arrays already validated (contiguous
+    float64 (N, 3), equal lengths); the scalar arguments are still checked."""
     params = np.zeros(K.N_PARAMS)
     params[K.P_COLOR:K.P_COLOR + 3] = as_vector("color", color)
     params[K.P_EYE:K.P_EYE + 3] = as_vector("eye", eye)
