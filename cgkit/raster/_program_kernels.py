@@ -312,6 +312,62 @@ def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, rgb, ok, dd, lit, sp
         rgb[k, 2] = b
 
 
+@jit
+def _row_scratch(n):
+    """Scratch arrays of :func:`_span_colors` for rows of up to ``n`` pixels."""
+    return np.empty((n, 3)), np.empty(n, np.bool_), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+
+
+@jit
+def _shade_row(ids, x0, n, y, lo, hi, cx, py, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map, hw, hh,
+               kind, params, ie, normals, positions, clear, out, face_out, want_face, cache, scratch, bary, dep, fc,
+               dummy):
+    """One sample per pixel: shade pixels ``x0 .. x0 + n - 1`` of row ``y`` whose records
+    are ``ids[0 .. n - 1]`` into ``out[y, x, 0]`` (and ``face_out[y, x]``), walking
+    runs of one record; ``clear`` (and -1) where nothing is drawn, pixels of other
+    draw calls untouched."""
+    rgb, ok, dd, lit, sp, bs = scratch
+    i = 0
+    while i < n:
+        t = ids[i]
+        ie_ = i + 1
+        while ie_ < n and ids[ie_] == t:
+            ie_ += 1
+        x = x0 + i
+        m_ = ie_ - i
+        if t < 0:
+            for k in range(m_):
+                out[y, x + k, 0, 0] = clear[0]
+                out[y, x + k, 0, 1] = clear[1]
+                out[y, x + k, 0, 2] = clear[2]
+            if want_face:
+                for k in range(m_):
+                    face_out[y, x + k] = -1
+        elif t >= lo and t < hi:
+            r = t - lo
+            if _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache):
+                _span_colors(kind, params, ie, rec_map[r], cache, x, m_, py, cx, rgb, ok, dd, lit, sp, bs)
+            else:
+                ok[:m_] = False
+            for k in range(m_):
+                out[y, x + k, 0, 0] = rgb[k, 0]
+                out[y, x + k, 0, 1] = rgb[k, 1]
+                out[y, x + k, 0, 2] = rgb[k, 2]
+            for k in range(m_):
+                if not ok[k]:
+                    cr, cg, cb = _full_color(r, x + k + cx, py, kind, params, ie, rec_face, rec_map, rec_xy, faces,
+                                             vscr, side_clip, side_map, hw, hh, normals, positions, bary, dep, fc,
+                                             dummy)
+                    out[y, x + k, 0, 0] = cr
+                    out[y, x + k, 0, 1] = cg
+                    out[y, x + k, 0, 2] = cb
+            if want_face:
+                f = rec_face[r]
+                for k in range(m_):
+                    face_out[y, x + k] = f
+        i = ie_
+
+
 @pjit
 def program_samples_kernel(id_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map,
                            width, height, kind, params, normals, positions, clear, out, face_out):
@@ -333,52 +389,10 @@ def program_samples_kernel(id_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, 
         dummy = np.empty((0, 3))
         cache = np.empty(_CACHE)
         if ns == 1:
-            rgb = np.empty((w, 3))
-            ok = np.empty(w, np.bool_)
-            dd = np.empty(w)
-            lit = np.empty(w)
-            sp = np.empty(w)
-            bs = np.empty(w)
-            cx = sfx[0]
-            py = y + sfy[0]
-            x = 0
-            while x < w:
-                t = id_buf[y, x, 0]
-                xe = x + 1
-                while xe < w and id_buf[y, xe, 0] == t:
-                    xe += 1
-                if t < 0:
-                    for xx in range(x, xe):
-                        out[y, xx, 0, 0] = clear[0]
-                        out[y, xx, 0, 1] = clear[1]
-                        out[y, xx, 0, 2] = clear[2]
-                    if want_face:
-                        for xx in range(x, xe):
-                            face_out[y, xx] = -1
-                elif t >= lo and t < hi:
-                    r = t - lo
-                    n = xe - x
-                    if _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache):
-                        _span_colors(kind, params, ie, rec_map[r], cache, x, n, py, cx, rgb, ok, dd, lit, sp, bs)
-                    else:
-                        ok[:n] = False
-                    for k in range(n):
-                        out[y, x + k, 0, 0] = rgb[k, 0]
-                        out[y, x + k, 0, 1] = rgb[k, 1]
-                        out[y, x + k, 0, 2] = rgb[k, 2]
-                    for k in range(n):
-                        if not ok[k]:
-                            cr, cg, cb = _full_color(r, x + k + cx, py, kind, params, ie, rec_face, rec_map, rec_xy,
-                                                     faces, vscr, side_clip, side_map, hw, hh, normals, positions,
-                                                     bary, dep, fc, dummy)
-                            out[y, x + k, 0, 0] = cr
-                            out[y, x + k, 0, 1] = cg
-                            out[y, x + k, 0, 2] = cb
-                    if want_face:
-                        f = rec_face[r]
-                        for xx in range(x, xe):
-                            face_out[y, xx] = f
-                x = xe
+            scratch = _row_scratch(w)
+            _shade_row(id_buf[y, :, 0], 0, w, y, lo, hi, sfx[0], y + sfy[0], rec_face, rec_map, rec_xy, faces,
+                       vscr, side_clip, side_map, hw, hh, kind, params, ie, normals, positions, clear, out,
+                       face_out, want_face, cache, scratch, bary, dep, fc, dummy)
             continue
         last = -1
         fast = False
@@ -455,12 +469,7 @@ def program_msaa_kernel(id_buf, depth_buf, lo, hi, sfx, sfy, rec_face, rec_map, 
         fc = np.empty(1, np.int64)
         dummy = np.empty((0, 3))
         cache = np.empty(_CACHE)
-        rgb = np.empty((w, 3))
-        ok = np.empty(w, np.bool_)
-        dd = np.empty(w)
-        lit = np.empty(w)
-        sp = np.empty(w)
-        bs = np.empty(w)
+        rgb, ok, dd, lit, sp, bs = _row_scratch(w)
         if want_ids:
             for x in range(w):
                 bd, t = _nearest_sample(id_buf, depth_buf, y, x, ns)
