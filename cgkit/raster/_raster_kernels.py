@@ -237,6 +237,27 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                                 zb[q] = d
                                 ib[q] = tid
                 continue
+            if ns == 1 and mode == 0:
+                # one sample per pixel, narrow triangle: the edge test with the sample offset folded in
+                cx = sfx[0]
+                for py in range(py0, py1 + 1):
+                    yf = py << SUBPIXEL_BITS
+                    xf = px0 << SUBPIXEL_BITS
+                    r0 = a0 * xf + b0_ * yf + c0 + e0s[0]
+                    r1 = a1 * xf + b1_ * yf + c1 + e1s[0]
+                    r2 = a2 * xf + b2_ * yf + c2 + e2s[0]
+                    row = (py - ty0) * tw - tx0
+                    dy = pb * (py + sfy[0])
+                    for px in range(px0, px1 + 1):
+                        if (r0 | r1 | r2) >= 0:
+                            d = np.float32(pa * (px + cx) + dy + pc)
+                            if d < zb[row + px]:
+                                zb[row + px] = d
+                                ib[row + px] = tid
+                        r0 += step0
+                        r1 += step1
+                        r2 += step2
+                continue
             for py in range(py0, py1 + 1):
                 yf = py << SUBPIXEL_BITS
                 xf = px0 << SUBPIXEL_BITS
