@@ -1,4 +1,4 @@
-"""A one-pass fast path for validating large (vertices, faces) arrays.
+"""Fast paths for validating large (vertices, faces) arrays.
 
 ``cgkit._validate`` checks finiteness with a temporary boolean array and the
 index range with separate ``min`` and ``max`` passes; on a 2M-face mesh those
@@ -6,6 +6,9 @@ passes move about as much memory as computing the vertex normals. Here the
 common well-formed case (float64 vertices, C-contiguous int64 faces) is
 checked by two single-pass numba kernels; anything else, and any failure,
 goes through the package validators, which raise their usual messages.
+``mesh_arrays_deferred`` goes further for kernels that read every vertex and
+index anyway: it leaves both checks to the kernel, which reports a failure,
+and ``raise_mesh_error`` then raises the validators' message.
 """
 
 from __future__ import annotations
@@ -45,17 +48,51 @@ def index_range_kernel(indices, out):
     out[1] = hi
 
 
+def _plain_faces(faces) -> bool:
+    """Whether ``faces`` is already a non-empty C-contiguous (F, 3) int64 array (no conversion needed)."""
+    return (isinstance(faces, np.ndarray) and faces.dtype == np.int64 and faces.ndim == 2
+            and faces.shape[1] == 3 and faces.flags.c_contiguous and faces.size > 0)
+
+
+def _as_vertices(vertices):
+    return as_points("vertices", np.reshape(vertices, (-1, 3)) if np.size(vertices) == 0 else vertices, 3,
+                     finite=False)
+
+
 def mesh_arrays(vertices, faces):
     """Validated (vertices (N, 3) float64, faces (F, 3) int64 in range), as the validators would."""
-    v = as_points("vertices", np.reshape(vertices, (-1, 3)) if np.size(vertices) == 0 else vertices, 3,
-                  finite=False)
+    v = _as_vertices(vertices)
     if v.size and not all_finite_kernel(v.reshape(-1).view(np.uint64)):
         check_finite("vertices", v)  # raises with the index of the first bad value
-    f = faces
-    if (isinstance(f, np.ndarray) and f.dtype == np.int64 and f.ndim == 2 and f.shape[1] == 3
-            and f.flags.c_contiguous and f.size):
+    if _plain_faces(faces):
         rng = np.empty(2, np.int64)
-        index_range_kernel(f.reshape(-1), rng)
+        index_range_kernel(faces.reshape(-1), rng)
         if 0 <= rng[0] and rng[1] < v.shape[0]:
-            return v, f
+            return v, faces
     return v, as_faces("faces", faces, v.shape[0])
+
+
+def mesh_arrays_deferred(vertices, faces):
+    """(vertices, faces) converted and shape-checked; finiteness and index range left to the kernel.
+
+    For the common well-formed input (plain int64 faces, see ``_plain_faces``)
+    the two checks that read every value are left to a kernel that reads
+    those values anyway and reports a failure by its return value; the caller
+    then calls :func:`raise_mesh_error`. Any other input goes through
+    :func:`mesh_arrays` (it needs converting, which costs more than the checks).
+    """
+    if not _plain_faces(faces):
+        return mesh_arrays(vertices, faces)
+    return _as_vertices(vertices), faces
+
+
+def raise_mesh_error(vertices, faces):
+    """Raise the validators' error for arrays that a kernel reported as not finite or out of range.
+
+    ``vertices`` and ``faces`` are those returned by :func:`mesh_arrays_deferred`.
+    The validators run in :func:`mesh_arrays`'s order (vertices first), so the
+    message is the one the up-front checks would have raised.
+    """
+    check_finite("vertices", vertices)
+    as_faces("faces", faces, vertices.shape[0])
+    raise RuntimeError("internal error: a kernel reported invalid mesh arrays that the validators accept")

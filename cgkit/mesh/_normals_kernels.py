@@ -126,73 +126,170 @@ def corner_angles_kernel(vertices, faces, angles):
         angles[f, 2] = a2
 
 
+_1 = np.uint64(1)
+_2 = np.uint64(2)
+_3 = np.uint64(3)
+
+
+@jit
+def _face_frame(vf, a0, a1, a2):
+    """Edges ``u = v1 - v0``, ``w = v2 - v0``, ``c = u x w``, ``|c|^2`` and the degeneracy test of a face.
+
+    ``vf`` is the flat (3N,) vertex array and ``a0, a1, a2`` the offsets
+    ``3 * index`` (uint64) of the face's vertices.
+    """
+    ax, ay, az = vf[a0], vf[a0 + _1], vf[a0 + _2]
+    ux = vf[a1] - ax
+    uy = vf[a1 + _1] - ay
+    uz = vf[a1 + _2] - az
+    wx = vf[a2] - ax
+    wy = vf[a2 + _1] - ay
+    wz = vf[a2 + _2] - az
+    cx = uy * wz - uz * wy
+    cy = uz * wx - ux * wz
+    cz = ux * wy - uy * wx
+    r2 = cx * cx + cy * cy + cz * cz
+    degenerate = r2 <= _SINE2 * (ux * ux + uy * uy + uz * uz) * (wx * wx + wy * wy + wz * wz)
+    return ux, uy, uz, wx, wy, wz, cx, cy, cz, r2, degenerate
+
+
+@jit
+def _add_row(of, a, x, y, z):
+    """``out[v] += (x, y, z)`` on the flat (3N,) array, ``a = 3 * v``."""
+    of[a] += x
+    of[a + _1] += y
+    of[a + _2] += z
+
+
+# The three scatter loops below are written out per weighting rather than
+# branching on the weighting inside one loop, and index flat views of the
+# C-contiguous (N, 3) arrays with unsigned offsets. Measured at 2M faces,
+# uniform weighting, scatter alone: one shared loop with 2-D indexing 28 ms,
+# specialized 23 ms, specialized on flat arrays 20 ms; the arithmetic and
+# the sums are bit-identical. (Unsigned offsets spare numba's negative-index
+# wraparound on each access, and the constant row stride spares a multiply.)
+#
+# Each loop also checks the face indices it reads (an unsigned compare against
+# the vertex count catches negative ones too) and returns False at the first
+# face that is out of range, before reading through it: this replaces a
+# separate min/max pass over the faces (4-5 ms at 2M faces).
+
+@jit
+def _scatter_uniform(vertices, faces, out, lo, hi):
+    """Add the unit normal of each face ``lo:hi`` to its three vertex rows; False on a bad index."""
+    n = np.uint64(vertices.shape[0])
+    vf, ff, of = vertices.reshape(-1), faces.reshape(-1), out.reshape(-1)
+    for f in range(np.uint64(lo), np.uint64(hi)):
+        j = _3 * f
+        i0, i1, i2 = np.uint64(ff[j]), np.uint64(ff[j + _1]), np.uint64(ff[j + _2])
+        if i0 >= n or i1 >= n or i2 >= n:
+            return False
+        a0, a1, a2 = _3 * i0, _3 * i1, _3 * i2
+        _, _, _, _, _, _, cx, cy, cz, r2, degenerate = _face_frame(vf, a0, a1, a2)
+        if degenerate:
+            continue  # no normal, contributes nothing
+        s = 1.0 / math.sqrt(r2)
+        cx *= s
+        cy *= s
+        cz *= s
+        _add_row(of, a0, cx, cy, cz)
+        _add_row(of, a1, cx, cy, cz)
+        _add_row(of, a2, cx, cy, cz)
+    return True
+
+
+@jit
+def _scatter_area(vertices, faces, out, lo, hi):
+    """Add the area-weighted normal of each face ``lo:hi`` (its cross product) to its vertex rows."""
+    n = np.uint64(vertices.shape[0])
+    vf, ff, of = vertices.reshape(-1), faces.reshape(-1), out.reshape(-1)
+    for f in range(np.uint64(lo), np.uint64(hi)):
+        j = _3 * f
+        i0, i1, i2 = np.uint64(ff[j]), np.uint64(ff[j + _1]), np.uint64(ff[j + _2])
+        if i0 >= n or i1 >= n or i2 >= n:
+            return False
+        a0, a1, a2 = _3 * i0, _3 * i1, _3 * i2
+        _, _, _, _, _, _, cx, cy, cz, _, degenerate = _face_frame(vf, a0, a1, a2)
+        if degenerate:
+            continue
+        # |cross| * unit normal is the cross product itself (the constant 1/2
+        # of the area cancels in the normalization).
+        _add_row(of, a0, cx, cy, cz)
+        _add_row(of, a1, cx, cy, cz)
+        _add_row(of, a2, cx, cy, cz)
+    return True
+
+
+@jit
+def _scatter_angle(vertices, faces, out, lo, hi):
+    """Add the unit normal of each face ``lo:hi`` times its corner angle to each vertex row."""
+    n = np.uint64(vertices.shape[0])
+    vf, ff, of = vertices.reshape(-1), faces.reshape(-1), out.reshape(-1)
+    for f in range(np.uint64(lo), np.uint64(hi)):
+        j = _3 * f
+        i0, i1, i2 = np.uint64(ff[j]), np.uint64(ff[j + _1]), np.uint64(ff[j + _2])
+        if i0 >= n or i1 >= n or i2 >= n:
+            return False
+        a0, a1, a2 = _3 * i0, _3 * i1, _3 * i2
+        ux, uy, uz, wx, wy, wz, cx, cy, cz, r2, degenerate = _face_frame(vf, a0, a1, a2)
+        if degenerate:
+            continue
+        r = math.sqrt(r2)
+        s = 1.0 / r
+        # Two angles; the third from the angle sum (absolute error ~1e-15,
+        # all a weight needs).
+        w0 = angle_weight(r, ux * wx + uy * wy + uz * wz)
+        w1 = angle_weight(r, ux * (ux - wx) + uy * (uy - wy) + uz * (uz - wz))
+        w2 = max(math.pi - w0 - w1, 0.0)
+        cx *= s
+        cy *= s
+        cz *= s
+        _add_row(of, a0, w0 * cx, w0 * cy, w0 * cz)
+        _add_row(of, a1, w1 * cx, w1 * cy, w1 * cz)
+        _add_row(of, a2, w2 * cx, w2 * cy, w2 * cz)
+    return True
+
+
 @jit
 def _scatter_faces(vertices, faces, weighting, out, lo, hi):
-    """Add the weighted unit normals of faces ``lo:hi`` to the rows of their vertices."""
-    for f in range(lo, hi):
-        # Validated indices are non-negative: unsigned ones spare numba's
-        # negative-index wraparound on every one of the 18 row accesses.
-        i0, i1, i2 = np.uint64(faces[f, 0]), np.uint64(faces[f, 1]), np.uint64(faces[f, 2])
-        ax, ay, az = vertices[i0, 0], vertices[i0, 1], vertices[i0, 2]
-        ux = vertices[i1, 0] - ax
-        uy = vertices[i1, 1] - ay
-        uz = vertices[i1, 2] - az
-        wx = vertices[i2, 0] - ax
-        wy = vertices[i2, 1] - ay
-        wz = vertices[i2, 2] - az
-        cx = uy * wz - uz * wy
-        cy = uz * wx - ux * wz
-        cz = ux * wy - uy * wx
-        r2 = cx * cx + cy * cy + cz * cz
-        if r2 <= _SINE2 * (ux * ux + uy * uy + uz * uz) * (wx * wx + wy * wy + wz * wz):
-            continue  # degenerate face: no normal, contributes nothing
-        if weighting == AREA:
-            # |cross| * unit normal is the cross product itself.
-            w0 = 1.0
-            w1 = 1.0
-            w2 = 1.0
-        else:
-            r = math.sqrt(r2)
-            s = 1.0 / r
-            if weighting == UNIFORM:
-                w0 = 1.0
-                w1 = 1.0
-                w2 = 1.0
-            else:
-                # Two angles; the third from the angle sum (absolute error
-                # ~1e-15, all a weight needs).
-                w0 = angle_weight(r, ux * wx + uy * wy + uz * wz)
-                w1 = angle_weight(r, ux * (ux - wx) + uy * (uy - wy) + uz * (uz - wz))
-                w2 = max(math.pi - w0 - w1, 0.0)
-            cx *= s
-            cy *= s
-            cz *= s
-        out[i0, 0] += w0 * cx
-        out[i0, 1] += w0 * cy
-        out[i0, 2] += w0 * cz
-        out[i1, 0] += w1 * cx
-        out[i1, 1] += w1 * cy
-        out[i1, 2] += w1 * cz
-        out[i2, 0] += w2 * cx
-        out[i2, 1] += w2 * cy
-        out[i2, 2] += w2 * cz
+    """Scatter faces ``lo:hi`` into ``out`` with the given weighting; False on an out-of-range index."""
+    if weighting == UNIFORM:
+        return _scatter_uniform(vertices, faces, out, lo, hi)
+    if weighting == AREA:
+        return _scatter_area(vertices, faces, out, lo, hi)
+    return _scatter_angle(vertices, faces, out, lo, hi)
+
+
+_EXPONENT = np.uint64(0x7FF0000000000000)
 
 
 @jit
-def _normalize_rows(out, valid):
-    """Normalize the rows of ``out`` in place; ``valid`` False (row stays 0) where zero."""
-    for v in range(out.shape[0]):
-        sx = out[v, 0]
-        sy = out[v, 1]
-        sz = out[v, 2]
+def _normalize_rows(out, valid, vertices):
+    """Normalize the rows of ``out`` in place; ``valid`` False (row kept) where zero.
+
+    Also returns whether every coordinate of ``vertices`` is finite (exponent
+    bits not all ones), reading them in the same pass instead of a pass of its
+    own. The loop runs over the flat C-order arrays and without branches,
+    which LLVM vectorizes (3.1 ms instead of 5.7 ms for 1M rows, same
+    divisions, bit-identical results).
+    """
+    o = out.reshape(-1)
+    bits = vertices.reshape(-1).view(np.uint64)
+    bad = 0
+    for v in range(valid.shape[0]):
+        j = 3 * v
+        sx = o[j]
+        sy = o[j + 1]
+        sz = o[j + 2]
         r = math.sqrt(sx * sx + sy * sy + sz * sz)
-        if r > 0.0:
-            out[v, 0] = sx / r
-            out[v, 1] = sy / r
-            out[v, 2] = sz / r
-            valid[v] = True
-        else:
-            valid[v] = False
+        ok = r > 0.0
+        o[j] = sx / r if ok else sx
+        o[j + 1] = sy / r if ok else sy
+        o[j + 2] = sz / r if ok else sz
+        valid[v] = ok
+        bad |= (((bits[j] & _EXPONENT) == _EXPONENT) | ((bits[j + 1] & _EXPONENT) == _EXPONENT)
+                | ((bits[j + 2] & _EXPONENT) == _EXPONENT))
+    return bad == 0
 
 
 @jit
@@ -201,12 +298,16 @@ def vertex_normals_kernel(vertices, faces, weighting, out, valid):
 
     One serial pass over the faces in order: each vertex sums its faces in
     face order. ``valid[v]`` is False where the sum is exactly zero (``out[v]``
-    stays 0). A parallel version (threads owning vertex ranges, or face chunks
-    with one accumulator each) was slower on the 2-core shared benchmark
-    machine, where a parallel region waits for its slowest, preempted thread.
+    stays 0). Returns True when every face index is in range and every vertex
+    coordinate finite; otherwise ``out`` and ``valid`` are unspecified and the
+    caller reports the error (this kernel never raises). A parallel version
+    (threads owning vertex ranges, or face chunks with one accumulator each)
+    was slower on the 2-core shared benchmark machine, where a parallel region
+    waits for its slowest, preempted thread.
     """
-    _scatter_faces(vertices, faces, weighting, out, 0, faces.shape[0])
-    _normalize_rows(out, valid)
+    if not _scatter_faces(vertices, faces, weighting, out, 0, faces.shape[0]):
+        return False
+    return _normalize_rows(out, valid, vertices)
 
 
 @pjit
@@ -217,20 +318,24 @@ def vertex_normals_parallel_kernel(vertices, faces, weighting, out, partial, val
     zero on entry), one thread each; then every vertex sums its chunk rows in
     chunk order (in parallel over vertices) and the rows are normalized. The result is
     deterministic for a given chunk count; it differs from the serial kernel's
-    only by the order of the additions (rounding, ~1e-16).
+    only by the order of the additions (rounding, ~1e-16). Returns what
+    :func:`vertex_normals_kernel` returns.
     """
     n_chunks = partial.shape[0] + 1
     n_faces = faces.shape[0]
+    in_range = np.ones(n_chunks, dtype=np.bool_)
     for c in prange(n_chunks):
         lo = c * n_faces // n_chunks
         hi = (c + 1) * n_faces // n_chunks
         if c == 0:
-            _scatter_faces(vertices, faces, weighting, out, lo, hi)
+            in_range[c] = _scatter_faces(vertices, faces, weighting, out, lo, hi)
         else:
-            _scatter_faces(vertices, faces, weighting, partial[c - 1], lo, hi)
+            in_range[c] = _scatter_faces(vertices, faces, weighting, partial[c - 1], lo, hi)
+    if not in_range.all():
+        return False
     for v in prange(out.shape[0]):
         for k in range(partial.shape[0]):
             out[v, 0] += partial[k, v, 0]
             out[v, 1] += partial[k, v, 1]
             out[v, 2] += partial[k, v, 2]
-    _normalize_rows(out, valid)
+    return _normalize_rows(out, valid, vertices)

@@ -23,7 +23,7 @@ import numpy as np
 
 from .._validate import check_choice
 from . import _normals_kernels as _k
-from ._checks import mesh_arrays
+from ._checks import mesh_arrays, mesh_arrays_deferred, raise_mesh_error
 
 __all__ = ["face_normals", "face_areas", "corner_angles", "vertex_normals", "WEIGHTINGS",
            "DEGENERATE_SINE"]
@@ -207,17 +207,22 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
     >>> n[0], ok
     (array([0., 0., 1.]), array([ True,  True,  True, False]))
     """
-    v, f = _mesh_arrays(vertices, faces)
+    # Finiteness and index range are checked by the kernel, which reads every
+    # coordinate and index anyway, and reported here (see _checks).
+    v, f = mesh_arrays_deferred(vertices, faces)
     code = _CODES[check_choice("weighting", weighting, WEIGHTINGS)]
     n = v.shape[0]
     out = np.zeros((n, 3))
     valid = np.zeros(n, dtype=bool)
     if f.shape[0] == 0 or n == 0:
+        mesh_arrays(v, f)  # no kernel runs: check here
         return out, valid
     threads = _k.num_threads()
     if code == _k.ANGLE and threads > 1 and f.shape[0] >= PARALLEL_MIN_FACES:
         partial = np.zeros((threads - 1, n, 3))
-        _k.vertex_normals_parallel_kernel(v, f, code, out, partial, valid)
+        ok = _k.vertex_normals_parallel_kernel(v, f, code, out, partial, valid)
     else:
-        _k.vertex_normals_kernel(v, f, code, out, valid)
+        ok = _k.vertex_normals_kernel(v, f, code, out, valid)
+    if not ok:
+        raise_mesh_error(v, f)
     return out, valid

@@ -5,7 +5,7 @@ import trimesh
 from hypothesis import given, settings, strategies as st
 
 from cgkit.mesh import Mesh, corner_angles, face_areas, face_normals, vertex_normals
-from tests.mesh._mesh_cases import PYVISTA_NEEDS_NETWORK, PYVISTA_OFFLINE, generated, icosphere, pyvista_mesh
+from tests.mesh._mesh_cases import PYVISTA_NEEDS_NETWORK, PYVISTA_OFFLINE, generated, icosphere, pyvista_mesh, torus
 
 IGL_WEIGHTING = {
     "uniform": igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_UNIFORM,
@@ -401,3 +401,145 @@ def test_parallel_scatter_matches_serial_and_libigl(weighting, monkeypatch):
     public, ok_public = normals_module.vertex_normals(v, f, weighting=weighting)
     np.testing.assert_allclose(public, serial, atol=1e-15)
     np.testing.assert_array_equal(ok_public, ok_serial)
+
+
+# -- finiteness and index range checked inside the scatter kernels -------------------
+
+def _bad_meshes():
+    """(label, vertices, faces) that the validators reject, each on a plain int64 face array."""
+    v, f = icosphere(1)
+    v = np.vstack([v, [[7.0, 7.0, 7.0]]])  # an isolated vertex, index len(v) - 1
+    cases = []
+    for row in (0, len(f) - 1):  # first and last face (the last lands in the last parallel chunk)
+        for col in range(3):
+            for value, label in ((len(v), "past_count"), (-1, "negative")):
+                g = f.copy()
+                g[row, col] = value
+                cases.append((f"{label}_{row}_{col}", v, g))
+    for vertex, label in ((len(v) - 1, "isolated"), (int(f[5, 1]), "referenced")):
+        for value in (np.nan, np.inf, -np.inf):
+            w = v.copy()
+            w[vertex, 2] = value
+            cases.append((f"{label}_{value}", w, f))
+    w = v.copy()
+    w[0, 0] = np.nan
+    g = f.copy()
+    g[3, 0] = -5
+    cases.append(("both", w, g))  # the vertices' error comes first, as in the up-front checks
+    return cases
+
+
+BAD = _bad_meshes()
+
+
+def _validator_error(v, f):
+    """The exception the up-front validators raise for (v, f)."""
+    from cgkit.mesh._checks import mesh_arrays
+
+    with pytest.raises((ValueError, TypeError)) as info:
+        mesh_arrays(v, f)
+    return info.value
+
+
+@pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
+@pytest.mark.parametrize("parallel", [False, True])
+@pytest.mark.parametrize("case", BAD, ids=[c[0] for c in BAD])
+def test_vertex_normals_kernel_checks_reach_the_validators_message(case, parallel, weighting, monkeypatch):
+    from cgkit.mesh import normals as normals_module
+
+    _, v, f = case
+    expected = _validator_error(v, f)
+    if parallel:
+        monkeypatch.setattr(normals_module, "PARALLEL_MIN_FACES", 1)
+    with pytest.raises(type(expected)) as info:
+        vertex_normals(v, f, weighting=weighting)
+    assert str(info.value) == str(expected)
+    # the same input through the converting path (int32 faces) gives the same message
+    with pytest.raises(type(expected)) as info:
+        vertex_normals(v, f.astype(np.int32), weighting=weighting)
+    assert str(info.value) == str(expected)
+
+
+@pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
+@pytest.mark.parametrize("case", BAD, ids=[c[0] for c in BAD])
+def test_vertex_normals_kernels_report_bad_input(case, weighting):
+    from cgkit.mesh import _normals_kernels as k
+
+    _, v, f = case
+    code = {"uniform": k.UNIFORM, "area": k.AREA, "angle": k.ANGLE}[weighting]
+    out, valid = np.zeros((len(v), 3)), np.zeros(len(v), bool)
+    assert k.vertex_normals_kernel(v, f, code, out, valid) is False
+    for chunks in (2, 3):
+        out, valid = np.zeros((len(v), 3)), np.zeros(len(v), bool)
+        assert k.vertex_normals_parallel_kernel(v, f, code, out, np.zeros((chunks - 1, len(v), 3)),
+                                                valid) is False
+
+
+@pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
+def test_vertex_normals_kernels_accept_good_input(weighting):
+    from cgkit.mesh import _normals_kernels as k
+
+    v, f = icosphere(1)
+    v = np.vstack([v, [[7.0, 7.0, 7.0]]])
+    code = {"uniform": k.UNIFORM, "area": k.AREA, "angle": k.ANGLE}[weighting]
+    out, valid = np.zeros((len(v), 3)), np.zeros(len(v), bool)
+    assert k.vertex_normals_kernel(v, f, code, out, valid) is True
+    assert valid[:-1].all() and not valid[-1]
+    out2, valid2 = np.zeros((len(v), 3)), np.zeros(len(v), bool)
+    assert k.vertex_normals_parallel_kernel(v, f, code, out2, np.zeros((1, len(v), 3)), valid2) is True
+    np.testing.assert_allclose(out2, out, atol=1e-15)
+
+
+def test_vertex_normals_checks_meshes_without_faces_or_vertices():
+    with pytest.raises(ValueError, match="vertices"):
+        vertex_normals([[0.0, np.nan, 0.0]], np.zeros((0, 3), np.int64))
+    with pytest.raises(ValueError, match="faces"):
+        vertex_normals(np.zeros((0, 3)), np.array([[0, 1, 2]], np.int64))
+    n, ok = vertex_normals([[0.0, 1.0, 2.0]], np.zeros((0, 3), np.int64))
+    assert (n == 0).all() and not ok.any()
+
+
+def test_normalize_rows_kernel_matches_numpy_bit_for_bit():
+    from cgkit.mesh import _normals_kernels as k
+
+    rng = np.random.default_rng(11)
+    rows = rng.standard_normal((1001, 3)) * 10.0 ** rng.uniform(-150, 150, (1001, 1))
+    rows[::7] = 0.0
+    rows[3] = [1e-170, -2e-170, 0.0]  # |row|^2 underflows to 0: row kept, not valid
+    rows[5] = [3.0, 0.0, -0.0]
+    vertices = rng.standard_normal((1001, 3))
+    out, valid = rows.copy(), np.zeros(len(rows), bool)
+    assert k._normalize_rows(out, valid, vertices) is True
+    r = np.sqrt(rows[:, 0] * rows[:, 0] + rows[:, 1] * rows[:, 1] + rows[:, 2] * rows[:, 2])
+    np.testing.assert_array_equal(valid, r > 0)
+    np.testing.assert_array_equal(out[valid], rows[valid] / r[valid, None])
+    np.testing.assert_array_equal(out[~valid], rows[~valid])
+    assert not valid[3] and (out[3] == rows[3]).all()
+    for i in (0, 500, 1000):  # a non-finite coordinate anywhere is reported
+        for value in (np.nan, np.inf, -np.inf):
+            bad = vertices.copy()
+            bad[i, i % 3] = value
+            assert k._normalize_rows(rows.copy(), valid, bad) is False
+
+
+@pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
+@pytest.mark.parametrize("parallel", [False, True])
+def test_vertex_normals_of_faces_out_of_vertex_order(weighting, parallel, monkeypatch):
+    """Shuffled faces and relabelled vertices: the same normals (rounding aside), and libigl's."""
+    from cgkit.mesh import normals as normals_module
+
+    if parallel:
+        monkeypatch.setattr(normals_module, "PARALLEL_MIN_FACES", 1)
+    v, f = torus(40, 20)
+    rng = np.random.default_rng(3)
+    perm = rng.permutation(len(v))  # new label of vertex i is perm[i]
+    v2 = np.empty_like(v)
+    v2[perm] = v
+    f2 = np.ascontiguousarray(perm[f][rng.permutation(len(f))])
+    f2 = np.ascontiguousarray(np.roll(f2, rng.integers(3), axis=1))  # rotate corners, same winding
+    ours, ok = vertex_normals(v, f, weighting=weighting)
+    theirs, ok2 = vertex_normals(v2, f2, weighting=weighting)
+    np.testing.assert_array_equal(ok2[perm], ok)
+    np.testing.assert_allclose(theirs[perm], ours, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(theirs, igl.per_vertex_normals(v2, f2, IGL_WEIGHTING[weighting]),
+                               rtol=0, atol=1e-12)
