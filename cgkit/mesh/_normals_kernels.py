@@ -265,17 +265,24 @@ _EXPONENT = np.uint64(0x7FF0000000000000)
 
 @jit
 def _normalize_rows(out, valid, vertices):
-    """Normalize the rows of ``out`` in place; ``valid`` False (row kept) where zero.
+    """Normalize the rows of ``out`` in place; ``valid`` False (row kept) where zero or NaN.
 
-    Also returns whether every coordinate of ``vertices`` is finite (exponent
-    bits not all ones), reading them in the same pass instead of a pass of its
-    own. The loop runs over the flat C-order arrays and without branches,
-    which LLVM vectorizes (3.1 ms instead of 5.7 ms for 1M rows, same
-    divisions, bit-identical results).
+    Returns False when a vertex whose row is not valid has a non-finite
+    coordinate. After the scatter that is every non-finite vertex: each face
+    at such a vertex has a non-finite ``|c|^2`` (every edge component is a
+    factor of two cross-product components, and inf or NaN times anything is
+    inf or NaN), so the face is either skipped as degenerate (``|c|^2`` inf,
+    then ``|u|^2 |w|^2`` is inf too) or adds a NaN component to the vertex's
+    row (``|c|^2`` NaN); the row ends zero or NaN either way. So only the
+    (usually no) invalid rows need their vertex checked, and the separate
+    pass over all coordinates (1-2 ms at 1M vertices) is not needed.
+
+    The main loop runs over the flat C-order arrays without branches, which
+    LLVM vectorizes (3.1 ms instead of 5.7 ms for 1M rows, the same divisions,
+    bit-identical results).
     """
     o = out.reshape(-1)
-    bits = vertices.reshape(-1).view(np.uint64)
-    bad = 0
+    n_invalid = 0
     for v in range(valid.shape[0]):
         j = 3 * v
         sx = o[j]
@@ -287,9 +294,16 @@ def _normalize_rows(out, valid, vertices):
         o[j + 1] = sy / r if ok else sy
         o[j + 2] = sz / r if ok else sz
         valid[v] = ok
-        bad |= (((bits[j] & _EXPONENT) == _EXPONENT) | ((bits[j + 1] & _EXPONENT) == _EXPONENT)
-                | ((bits[j + 2] & _EXPONENT) == _EXPONENT))
-    return bad == 0
+        n_invalid += not ok
+    if n_invalid == 0:
+        return True
+    bits = vertices.reshape(-1).view(np.uint64)
+    for v in range(valid.shape[0]):
+        if not valid[v]:
+            for j in range(3 * v, 3 * v + 3):
+                if (bits[j] & _EXPONENT) == _EXPONENT:
+                    return False
+    return True
 
 
 @jit
@@ -300,7 +314,9 @@ def vertex_normals_kernel(vertices, faces, weighting, out, valid):
     face order. ``valid[v]`` is False where the sum is exactly zero (``out[v]``
     stays 0). Returns True when every face index is in range and every vertex
     coordinate finite; otherwise ``out`` and ``valid`` are unspecified and the
-    caller reports the error (this kernel never raises). A parallel version
+    caller reports the error (this kernel never raises; see
+    :func:`_normalize_rows` for how the finiteness is known without a pass
+    of its own). A parallel version
     (threads owning vertex ranges, or face chunks with one accumulator each)
     was slower on the 2-core shared benchmark machine, where a parallel region
     waits for its slowest, preempted thread.

@@ -515,11 +515,53 @@ def test_normalize_rows_kernel_matches_numpy_bit_for_bit():
     np.testing.assert_array_equal(out[valid], rows[valid] / r[valid, None])
     np.testing.assert_array_equal(out[~valid], rows[~valid])
     assert not valid[3] and (out[3] == rows[3]).all()
-    for i in (0, 500, 1000):  # a non-finite coordinate anywhere is reported
+    # non-finite coordinates are reported for the vertices whose rows are not
+    # valid (zero or NaN), which the scatter guarantees for every such vertex
+    rows[10] = [np.nan, 1.0, 0.0]
+    for i, reported in ((7, True), (10, True), (3, True), (5, False), (6, False)):
         for value in (np.nan, np.inf, -np.inf):
             bad = vertices.copy()
             bad[i, i % 3] = value
-            assert k._normalize_rows(rows.copy(), valid, bad) is False
+            assert k._normalize_rows(rows.copy(), valid, bad) is not reported
+    assert k._normalize_rows(rows.copy(), valid, vertices) is True
+
+
+def _one_face_mesh_with(p3, p4=(1.0, 2.0, 3.0)):
+    """Faces (0, 1, 2) and (0, 3, 4) with vertex 0 at the origin and vertices 3, 4 at ``p3``, ``p4``."""
+    v = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], p3, p4])
+    return v, np.array([[0, 1, 2], [0, 3, 4]], np.int64)
+
+
+@pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
+@pytest.mark.parametrize("p3, p4, squared_cross", [
+    ([np.inf, 1.0, 1.0], [1.0, 2.0, 3.0], np.inf),  # skipped as degenerate
+    ([np.inf, 1.0, 1.0], [1.0, 2.0, 0.0], np.nan),  # inf * 0 in the cross product
+    ([np.nan, 1.0, 1.0], [1.0, 2.0, 3.0], np.nan),
+    ([-np.inf] * 3, [1.0, 2.0, 3.0], np.nan),  # inf - inf
+], ids=["cross_inf", "cross_nan_from_inf", "nan", "all_inf"])
+def test_vertex_normals_rejects_non_finite_vertex_on_either_face_path(p3, p4, squared_cross, weighting):
+    """A face at a non-finite vertex is skipped (|c|^2 inf) or spreads NaN (|c|^2 NaN): both reported."""
+    from cgkit.mesh import _normals_kernels as k
+
+    v, f = _one_face_mesh_with(p3, p4)
+    with np.errstate(invalid="ignore"):
+        c2 = np.sum(np.cross(v[3] - v[0], v[4] - v[0]) ** 2)
+    np.testing.assert_array_equal(c2, squared_cross)  # the path this case takes
+    code = {"uniform": k.UNIFORM, "area": k.AREA, "angle": k.ANGLE}[weighting]
+    assert k.vertex_normals_kernel(v, f, code, np.zeros((5, 3)), np.zeros(5, bool)) is False
+    with pytest.raises(ValueError, match="vertices"):
+        vertex_normals(v, f, weighting=weighting)
+
+
+@pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
+def test_vertex_normals_of_huge_finite_coordinates_is_not_an_error(weighting):
+    """|c|^2 overflows to inf for finite coordinates near 1e160: no normal there, and no error."""
+    v, f = _one_face_mesh_with([1e160, 1e160, 0.0])
+    v[4] = [0.0, 1e160, 1e160]
+    n, ok = vertex_normals(v, f, weighting=weighting)
+    np.testing.assert_array_equal(ok, [True, True, True, False, False])
+    np.testing.assert_array_equal(n[:3], [[0.0, 0.0, 1.0]] * 3)
+    assert (n[3:] == 0).all()
 
 
 @pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
