@@ -196,9 +196,25 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
     vertex sums its faces in face order); for angle weighting on meshes of at
     least ``PARALLEL_MIN_FACES`` faces the faces are split into one chunk per
     thread, each scattering into its own (N, 3) accumulator, summed per vertex
-    in chunk order. Both are
-    reproducible bit for bit for a given thread count; no per-face arrays are
-    stored.
+    in chunk order. Both are reproducible bit for bit for a given thread
+    count; no per-face arrays are stored. The kernel checks each face index as
+    it reads it, and a non-finite vertex always ends with an invalid row, so
+    only those vertices are checked for finiteness: well-formed input
+    (float64 vertices, C-contiguous int64 faces) is read once, while bad input
+    raises the validators' usual errors.
+
+    Measured for uniform weighting on the benchmark's 2M-face torus grid
+    (2 shared cores, load about 2, medians of interleaved rounds): 38.8 ms
+    before these choices, 24.4 ms after, libigl 86 ms in the same run (0.45x
+    -> 0.28x). The gains: no separate index-range and finiteness passes
+    (about 6 ms), one loop per weighting over flat arrays instead of a
+    branch on the weighting inside one loop (scatter 28 -> 20 ms, same sums
+    bit for bit), a vectorized normalization (5.7 -> 3 ms). Tried and not
+    kept: vectorizing the cross products and ``1 / |c|`` over blocks of faces
+    (no faster: gathering the vertices and scatter-adding the rows dominate),
+    two threads owning vertex ranges (30 ms against 23 ms serial under that
+    load), per-thread accumulators (slower, as before), a float32 reciprocal
+    square root refined by a Newton step (27 ms against 23 ms).
 
     Examples
     --------
