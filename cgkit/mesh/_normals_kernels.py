@@ -315,11 +315,11 @@ def vertex_normals_kernel(vertices, faces, weighting, out, valid):
     stays 0). Returns True when every face index is in range and every vertex
     coordinate finite; otherwise ``out`` and ``valid`` are unspecified and the
     caller reports the error (this kernel never raises; see
-    :func:`_normalize_rows` for how the finiteness is known without a pass
-    of its own). A parallel version
-    (threads owning vertex ranges, or face chunks with one accumulator each)
-    was slower on the 2-core shared benchmark machine, where a parallel region
-    waits for its slowest, preempted thread.
+    :func:`_normalize_rows` for how finiteness is known without a pass of its
+    own). A parallel version (threads owning vertex ranges, or face chunks
+    with one accumulator each) was slower for uniform and area weighting on
+    the 2-core shared benchmark machine, where a parallel region waits for its
+    slowest, preempted thread.
     """
     if not _scatter_faces(vertices, faces, weighting, out, 0, faces.shape[0]):
         return False
