@@ -23,7 +23,7 @@ import numpy as np
 
 from .._validate import check_choice
 from . import _normals_kernels as _k
-from ._checks import mesh_arrays
+from ._checks import mesh_arrays, mesh_arrays_deferred, raise_mesh_error
 
 __all__ = ["face_normals", "face_areas", "corner_angles", "vertex_normals", "WEIGHTINGS",
            "DEGENERATE_SINE"]
@@ -196,9 +196,25 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
     vertex sums its faces in face order); for angle weighting on meshes of at
     least ``PARALLEL_MIN_FACES`` faces the faces are split into one chunk per
     thread, each scattering into its own (N, 3) accumulator, summed per vertex
-    in chunk order. Both are
-    reproducible bit for bit for a given thread count; no per-face arrays are
-    stored.
+    in chunk order. Both are reproducible bit for bit for a given thread
+    count; no per-face arrays are stored. The kernel checks each face index as
+    it reads it, and a non-finite vertex always ends with an invalid row, so
+    only those vertices are checked for finiteness: well-formed input
+    (float64 vertices, C-contiguous int64 faces) is read once, while bad input
+    raises the validators' usual errors.
+
+    Measured for uniform weighting on the benchmark's 2M-face torus grid
+    (2 shared cores, load about 2, medians of interleaved rounds): 38.8 ms
+    before these choices, 24.4 ms after, libigl 86 ms in the same run (0.45x
+    -> 0.28x). The gains: no separate index-range and finiteness passes
+    (about 6 ms), one loop per weighting over flat arrays instead of a
+    branch on the weighting inside one loop (scatter 28 -> 20 ms, same sums
+    bit for bit), a vectorized normalization (5.7 -> 3 ms). Tried and not
+    kept: vectorizing the cross products and ``1 / |c|`` over blocks of faces
+    (no faster: gathering the vertices and scatter-adding the rows dominate),
+    two threads owning vertex ranges (30 ms against 23 ms serial under that
+    load), per-thread accumulators (slower, as before), a float32 reciprocal
+    square root refined by a Newton step (27 ms against 23 ms).
 
     Examples
     --------
@@ -207,17 +223,22 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
     >>> n[0], ok
     (array([0., 0., 1.]), array([ True,  True,  True, False]))
     """
-    v, f = _mesh_arrays(vertices, faces)
+    # Finiteness and index range are checked by the kernel, which reads every
+    # coordinate and index anyway, and reported here (see _checks).
+    v, f = mesh_arrays_deferred(vertices, faces)
     code = _CODES[check_choice("weighting", weighting, WEIGHTINGS)]
     n = v.shape[0]
     out = np.zeros((n, 3))
     valid = np.zeros(n, dtype=bool)
     if f.shape[0] == 0 or n == 0:
+        mesh_arrays(v, f)  # no kernel runs: check here
         return out, valid
     threads = _k.num_threads()
     if code == _k.ANGLE and threads > 1 and f.shape[0] >= PARALLEL_MIN_FACES:
         partial = np.zeros((threads - 1, n, 3))
-        _k.vertex_normals_parallel_kernel(v, f, code, out, partial, valid)
+        ok = _k.vertex_normals_parallel_kernel(v, f, code, out, partial, valid)
     else:
-        _k.vertex_normals_kernel(v, f, code, out, valid)
+        ok = _k.vertex_normals_kernel(v, f, code, out, valid)
+    if not ok:
+        raise_mesh_error(v, f)
     return out, valid
