@@ -312,6 +312,10 @@ def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, rgb, ok, dd, lit, sp
         rgb[k, 2] = b
 
 
+#: Runs of at least this many pixels are shaded by the span loops, shorter ones pixel by pixel.
+SPAN_RUN = 6
+
+
 @jit
 def _row_scratch(n):
     """Scratch arrays of :func:`_span_colors` for rows of up to ``n`` pixels."""
@@ -345,8 +349,13 @@ def _shade_row(ids, x0, n, y, lo, hi, cx, py, rec_face, rec_map, rec_xy, faces, 
                     face_out[y, x + k] = -1
         elif t >= lo and t < hi:
             r = t - lo
-            if _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache):
+            fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
+            if fast and m_ >= SPAN_RUN:
                 _span_colors(kind, params, ie, rec_map[r], cache, x, m_, py, cx, rgb, ok, dd, lit, sp, bs)
+            elif fast:  # a short run: per pixel, the same expressions
+                for k in range(m_):
+                    ok[k], rgb[k, 0], rgb[k, 1], rgb[k, 2] = _cached_color(kind, params, ie, rec_map[r], cache,
+                                                                           x + k + cx, py)
             else:
                 ok[:m_] = False
             for k in range(m_):
@@ -499,8 +508,12 @@ def program_msaa_kernel(id_buf, depth_buf, lo, hi, sfx, sfy, rec_face, rec_map, 
                 last = r
                 m = rec_map[r]
                 fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
-                if fast:
+                if fast and n >= SPAN_RUN:
                     _span_colors(kind, params, ie, m, cache, x, n, y + cya, cxa, rgb, ok, dd, lit, sp, bs)
+                elif fast:
+                    for k in range(n):
+                        ok[k], rgb[k, 0], rgb[k, 1], rgb[k, 2] = _cached_color(kind, params, ie, m, cache,
+                                                                               x + k + cxa, y + cya)
                 else:
                     ok[:n] = False
                 for k in range(n):
