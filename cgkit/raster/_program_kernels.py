@@ -219,6 +219,13 @@ def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, rgb, ok, dd, lit, sp
     x1, y1, d1, w1 = cache[4], cache[5], cache[6], cache[7]
     x2, y2, d2, w2 = cache[8], cache[9], cache[10], cache[11]
     ia = cache[12]
+    n0x, n0y, n0z, n1x, n1y, n1z, n2x, n2y, n2z = (cache[13], cache[14], cache[15], cache[16], cache[17],
+                                                   cache[18], cache[19], cache[20], cache[21])
+    p0x, p0y, p0z, p1x, p1y, p1z, p2x, p2y, p2z = (cache[22], cache[23], cache[24], cache[25], cache[26],
+                                                   cache[27], cache[28], cache[29], cache[30])
+    ex, ey, ez = params[P_EYE], params[P_EYE + 1], params[P_EYE + 2]
+    amb = params[P_AMBIENT]
+    dif = params[P_DIFFUSE]
     # barycentric weights of the face's vertices 1 and 2 from the record's s1, s2
     wa = 0.0 if m != -1 else 1.0
     wb = 1.0 - wa
@@ -252,9 +259,9 @@ def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, rgb, ok, dd, lit, sp
         s2 = q2 * iq
         b1 = wa * s1 + wb * s2
         b2 = wa * s2 + wb * s1
-        nx = b0 * cache[13] + b1 * cache[16] + b2 * cache[19]
-        ny = b0 * cache[14] + b1 * cache[17] + b2 * cache[20]
-        nz = b0 * cache[15] + b1 * cache[18] + b2 * cache[21]
+        nx = b0 * n0x + b1 * n1x + b2 * n2x
+        ny = b0 * n0y + b1 * n1y + b2 * n2y
+        nz = b0 * n0z + b1 * n1z + b2 * n2z
         nn = np.sqrt(nx * nx + ny * ny + nz * nz)
         if kind == NORMAL:
             sc = 0.5 / nn
@@ -263,18 +270,18 @@ def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, rgb, ok, dd, lit, sp
             rgb[k, 1] = ny * sc + 0.5
             rgb[k, 2] = nz * sc + 0.5
         else:
-            ppx = b0 * cache[22] + b1 * cache[25] + b2 * cache[28]
-            ppy = b0 * cache[23] + b1 * cache[26] + b2 * cache[29]
-            ppz = b0 * cache[24] + b1 * cache[27] + b2 * cache[30]
-            lx = params[P_EYE] - ppx
-            ly = params[P_EYE + 1] - ppy
-            lz = params[P_EYE + 2] - ppz
+            ppx = b0 * p0x + b1 * p1x + b2 * p2x
+            ppy = b0 * p0y + b1 * p1y + b2 * p2y
+            ppz = b0 * p0z + b1 * p1z + b2 * p2z
+            lx = ex - ppx
+            ly = ey - ppy
+            lz = ez - ppz
             ln = np.sqrt(lx * lx + ly * ly + lz * lz)
             dv = (nx * lx + ny * ly + nz * lz) / (nn * ln)
             dv = abs(dv) if two_sided else max(dv, 0.0)
             d = dv if (nn > 0.0 and ln > 0.0) else 0.0
             dd[k] = d
-            lit[k] = params[P_AMBIENT] + params[P_DIFFUSE] * d
+            lit[k] = amb + dif * d
     if kind != HEADLIGHT:
         return
     # specular d^shininess: repeated squaring (as _power) as whole-span passes
@@ -317,20 +324,19 @@ SPAN_RUN = 6
 
 
 @jit
-def _row_scratch(n):
-    """Scratch arrays of :func:`_span_colors` for rows of up to ``n`` pixels."""
-    return np.empty((n, 3)), np.empty(n, np.bool_), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-
-
-@jit
 def _shade_row(ids, x0, n, y, lo, hi, cx, py, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map, hw, hh,
-               kind, params, ie, normals, positions, clear, out, face_out, want_face, cache, scratch, bary, dep, fc,
-               dummy):
+               kind, params, ie, normals, positions, clear, out, face_out, want_face, cache, bary, dep, fc, dummy):
     """One sample per pixel: shade pixels ``x0 .. x0 + n - 1`` of row ``y`` whose records
     are ``ids[0 .. n - 1]`` into ``out[y, x, 0]`` (and ``face_out[y, x]``), walking
     runs of one record; ``clear`` (and -1) where nothing is drawn, pixels of other
     draw calls untouched."""
-    rgb, ok, dd, lit, sp, bs = scratch
+    # scratch allocated here, so that the compiler knows the span loops' arrays do not alias
+    rgb = np.empty((n, 3))
+    ok = np.empty(n, np.bool_)
+    dd = np.empty(n)
+    lit = np.empty(n)
+    sp = np.empty(n)
+    bs = np.empty(n)
     i = 0
     while i < n:
         t = ids[i]
@@ -398,10 +404,9 @@ def program_samples_kernel(id_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, 
         dummy = np.empty((0, 3))
         cache = np.empty(_CACHE)
         if ns == 1:
-            scratch = _row_scratch(w)
             _shade_row(id_buf[y, :, 0], 0, w, y, lo, hi, sfx[0], y + sfy[0], rec_face, rec_map, rec_xy, faces,
                        vscr, side_clip, side_map, hw, hh, kind, params, ie, normals, positions, clear, out,
-                       face_out, want_face, cache, scratch, bary, dep, fc, dummy)
+                       face_out, want_face, cache, bary, dep, fc, dummy)
             continue
         last = -1
         fast = False
@@ -478,7 +483,12 @@ def program_msaa_kernel(id_buf, depth_buf, lo, hi, sfx, sfy, rec_face, rec_map, 
         fc = np.empty(1, np.int64)
         dummy = np.empty((0, 3))
         cache = np.empty(_CACHE)
-        rgb, ok, dd, lit, sp, bs = _row_scratch(w)
+        rgb = np.empty((w, 3))
+        ok = np.empty(w, np.bool_)
+        dd = np.empty(w)
+        lit = np.empty(w)
+        sp = np.empty(w)
+        bs = np.empty(w)
         if want_ids:
             for x in range(w):
                 bd, t = _nearest_sample(id_buf, depth_buf, y, x, ns)
