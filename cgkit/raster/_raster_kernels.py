@@ -152,12 +152,14 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
         ty1 = min(ty0 + ts, height) - 1
         tw = tx1 - tx0 + 1
         th = ty1 - ty0 + 1
+        row_len = tw * ns
         if b0 == b1:
             for yy in range(th):
-                for xx in range(tw):
-                    for s in range(ns):
-                        depth_buf[ty0 + yy, tx0 + xx, s] = 1.0
-                        id_buf[ty0 + yy, tx0 + xx, s] = -1
+                drow = depth_buf[ty0 + yy].reshape(-1)
+                irow = id_buf[ty0 + yy].reshape(-1)
+                for k in range(tx0 * ns, tx0 * ns + row_len):
+                    drow[k] = 1.0
+                    irow[k] = -1
             continue
         zb = np.empty(tw * th * ns, np.float32)
         ib = np.empty(tw * th * ns, np.int32)
@@ -166,11 +168,11 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
             ib[:] = -1
         else:
             for yy in range(th):
-                for xx in range(tw):
-                    for s in range(ns):
-                        q = (yy * tw + xx) * ns + s
-                        zb[q] = depth_buf[ty0 + yy, tx0 + xx, s]
-                        ib[q] = id_buf[ty0 + yy, tx0 + xx, s]
+                drow = depth_buf[ty0 + yy].reshape(-1)
+                irow = id_buf[ty0 + yy].reshape(-1)
+                for k in range(row_len):
+                    zb[yy * row_len + k] = drow[tx0 * ns + k]
+                    ib[yy * row_len + k] = irow[tx0 * ns + k]
         e0s = np.empty(ns, np.int64)
         e1s = np.empty(ns, np.int64)
         e2s = np.empty(ns, np.int64)
@@ -282,9 +284,9 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                     r0 += step0
                     r1 += step1
                     r2 += step2
-        for yy in range(th):
-            for xx in range(tw):
-                for s in range(ns):
-                    q = (yy * tw + xx) * ns + s
-                    depth_buf[ty0 + yy, tx0 + xx, s] = zb[q]
-                    id_buf[ty0 + yy, tx0 + xx, s] = ib[q]
+        for yy in range(th):  # tile rows back into the framebuffer rows (contiguous copies)
+            drow = depth_buf[ty0 + yy].reshape(-1)
+            irow = id_buf[ty0 + yy].reshape(-1)
+            for k in range(row_len):
+                drow[tx0 * ns + k] = zb[yy * row_len + k]
+                irow[tx0 * ns + k] = ib[yy * row_len + k]
