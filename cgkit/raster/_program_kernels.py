@@ -325,9 +325,9 @@ SPAN_RUN = 6
 
 @jit
 def _shade_row(ids, x0, n, y, lo, hi, cx, py, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map, hw, hh,
-               kind, params, ie, normals, positions, clear, out, face_out, want_face, cache, bary, dep, fc, dummy):
+               kind, params, ie, normals, positions, clear, out, cache, bary, dep, fc, dummy):
     """One sample per pixel: shade pixels ``x0 .. x0 + n - 1`` of row ``y`` whose records
-    are ``ids[0 .. n - 1]`` into ``out[y, x, 0]`` (and ``face_out[y, x]``), walking
+    are ``ids[0 .. n - 1]`` into ``out[y, x, 0]``, walking
     runs of one record; ``clear`` (and -1) where nothing is drawn, pixels of other
     draw calls untouched."""
     # scratch allocated here, so that the compiler knows the span loops' arrays do not alias
@@ -350,9 +350,6 @@ def _shade_row(ids, x0, n, y, lo, hi, cx, py, rec_face, rec_map, rec_xy, faces, 
                 out[y, x + k, 0, 0] = clear[0]
                 out[y, x + k, 0, 1] = clear[1]
                 out[y, x + k, 0, 2] = clear[2]
-            if want_face:
-                for k in range(m_):
-                    face_out[y, x + k] = -1
         elif t >= lo and t < hi:
             r = t - lo
             fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
@@ -376,27 +373,20 @@ def _shade_row(ids, x0, n, y, lo, hi, cx, py, rec_face, rec_map, rec_xy, faces, 
                     out[y, x + k, 0, 0] = cr
                     out[y, x + k, 0, 1] = cg
                     out[y, x + k, 0, 2] = cb
-            if want_face:
-                f = rec_face[r]
-                for k in range(m_):
-                    face_out[y, x + k] = f
         i = ie_
 
 
 @pjit
 def program_samples_kernel(id_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map,
-                           width, height, kind, params, normals, positions, clear, out, face_out):
+                           width, height, kind, params, normals, positions, clear, out):
     """Shade every sample whose record lies in ``[lo, hi)`` into ``out`` (H, W, S, 3) at
     the sample position (one sample per pixel, SSAA); ``clear`` where no record
-    covers a sample; samples of other draw calls untouched. A (H, W) ``face_out``
-    (one sample, one draw call) also receives each pixel's face id, -1 if empty.
     With one sample, each row is walked as runs of one record, shaded by
     :func:`_span_colors`."""
     h, w, ns = id_buf.shape
     hw = 0.5 * width
     hh = 0.5 * height
     ie = _int_exponent(params)
-    want_face = face_out.shape[0] > 0
     for y in prange(h):
         bary = np.empty((1, 3))
         dep = np.empty(1)
@@ -406,7 +396,7 @@ def program_samples_kernel(id_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, 
         if ns == 1:
             _shade_row(id_buf[y, :, 0], 0, w, y, lo, hi, sfx[0], y + sfy[0], rec_face, rec_map, rec_xy, faces,
                        vscr, side_clip, side_map, hw, hh, kind, params, ie, normals, positions, clear, out,
-                       face_out, want_face, cache, bary, dep, fc, dummy)
+                       cache, bary, dep, fc, dummy)
             continue
         last = -1
         fast = False
@@ -439,37 +429,24 @@ def program_samples_kernel(id_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, 
                     out[y, x, s, 2] = clear[2]
 
 
-@jit(inline="always")
-def _nearest_sample(id_buf, depth_buf, y, x, ns):
-    """(depth, record) of pixel (x, y)'s minimum-depth sample (ties: the lowest index)."""
-    best = 0
-    bd = depth_buf[y, x, 0]
-    for s in range(1, ns):
-        d = depth_buf[y, x, s]
-        if d < bd:
-            bd = d
-            best = s
-    return bd, id_buf[y, x, best]
-
-
 @pjit
 def program_msaa_kernel(id_buf, depth_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, faces, vscr, side_clip,
                         side_map, width, height, kind, params, normals, positions, per_sample, out_pixels,
-                        out_samples, face_out, depth_out):
+                        out_samples, depth_out):
     """MSAA: shade once per (pixel, record in ``[lo, hi)``) at the centroid of the
     record's covered samples. ``per_sample``: write the color to those samples of
     ``out_samples`` (H, W, S, 3); else add ``coverage / S * color`` to
     ``out_pixels`` (H*W, 3). Rows run in parallel; every pixel is one iteration's.
 
     Runs of pixels whose samples all belong to one record are shaded as spans
-    (:func:`_span_colors`, at the centroid of all samples). With (H, W)
-    ``face_out`` and ``depth_out`` (one draw call) each pixel's minimum-depth
-    sample also gives its face id and depth, as ``resolve_ids_kernel`` does."""
+    (:func:`_span_colors`, at the centroid of all samples). A (H, W)
+    ``depth_out`` (one draw call) also receives each pixel's minimum sample
+    depth, as ``resolve_ids_kernel`` computes it."""
     h, w, ns = id_buf.shape
     hw = 0.5 * width
     hh = 0.5 * height
     ie = _int_exponent(params)
-    want_ids = face_out.shape[0] > 0
+    want_depth = depth_out.shape[0] > 0
     sx_all = 0.0
     sy_all = 0.0
     for q in range(ns):
@@ -489,11 +466,12 @@ def program_msaa_kernel(id_buf, depth_buf, lo, hi, sfx, sfy, rec_face, rec_map, 
         lit = np.empty(w)
         sp = np.empty(w)
         bs = np.empty(w)
-        if want_ids:
+        if want_depth:
             for x in range(w):
-                bd, t = _nearest_sample(id_buf, depth_buf, y, x, ns)
+                bd = depth_buf[y, x, 0]
+                for q in range(1, ns):
+                    bd = min(bd, depth_buf[y, x, q])
                 depth_out[y, x] = bd
-                face_out[y, x] = rec_face[t] if t >= 0 else -1
         last = -1
         fast = False
         m = -1

@@ -34,7 +34,8 @@ class Framebuffer:
         Face index (within its draw call) of the visible surface, -1 where
         nothing is drawn. With several samples: the face of the sample with
         the minimum depth (ties: the lowest sample index), i.e. the sample
-        ``depth`` reports; -1 only where no sample is covered.
+        ``depth`` reports; -1 only where no sample is covered. For a single
+        draw call it is derived from the visibility buffer on first access.
     draw_id : ndarray, shape (H, W), int32
         Index of the draw call of ``triangle_id`` (-1 where nothing is drawn).
         For a single draw call it is derived from ``triangle_id`` on first
@@ -59,27 +60,35 @@ class Framebuffer:
 
     color: np.ndarray
     depth: np.ndarray
-    triangle_id: np.ndarray
     sample_offsets: np.ndarray
     antialias: str = "none"
     sample_depth: np.ndarray | None = None
     sample_draw_id: np.ndarray | None = None
     sample_color: np.ndarray | None = None
+    # stored ids, or (single draw call) the visibility buffer's record ids and the record -> face map
+    _triangle_id: np.ndarray | None = dataclasses.field(default=None, repr=False)
     _draw_id: np.ndarray | None = dataclasses.field(default=None, repr=False)
     _sample_triangle_id: np.ndarray | None = dataclasses.field(default=None, repr=False)
-    _sample_records: np.ndarray | None = dataclasses.field(default=None, repr=False)
+    _records: np.ndarray | None = dataclasses.field(default=None, repr=False)
     _record_face: np.ndarray | None = dataclasses.field(default=None, repr=False)
 
-    @functools.cached_property
-    def sample_triangle_id(self) -> np.ndarray | None:
-        """(H, W, S) int32 per-sample face ids (-1 where empty), or None with one sample."""
-        if self._sample_triangle_id is not None or self._sample_records is None:
-            return self._sample_triangle_id
-        rec = self._sample_records
-        faces = np.full(rec.shape, -1, np.int32)
-        hit = rec >= 0
-        faces[hit] = self._record_face[rec[hit]]
+    def _faces_of(self, records):
+        faces = np.full(records.shape, -1, np.int32)
+        hit = records >= 0
+        faces[hit] = self._record_face[records[hit]]
         return faces
+
+    @functools.cached_property
+    def triangle_id(self) -> np.ndarray:
+        """(H, W) int32 face id of the visible surface (-1 where nothing is drawn)."""
+        if self._triangle_id is not None:
+            return self._triangle_id
+        rec = self._records
+        if rec.shape[2] == 1:
+            return self._faces_of(rec[:, :, 0])
+        # the minimum-depth sample, ties to the lowest index (argmin returns the first)
+        best = np.argmin(self.sample_depth, axis=2)
+        return self._faces_of(np.take_along_axis(rec, best[:, :, None], axis=2)[:, :, 0])
 
     @functools.cached_property
     def draw_id(self) -> np.ndarray:
@@ -87,6 +96,13 @@ class Framebuffer:
         if self._draw_id is not None:
             return self._draw_id
         return np.where(self.triangle_id >= 0, np.int32(0), np.int32(-1)).astype(np.int32)
+
+    @functools.cached_property
+    def sample_triangle_id(self) -> np.ndarray | None:
+        """(H, W, S) int32 per-sample face ids (-1 where empty), or None with one sample."""
+        if self._sample_triangle_id is not None or self._records is None or self._records.shape[2] == 1:
+            return self._sample_triangle_id
+        return self._faces_of(self._records)
 
     @property
     def width(self) -> int:

@@ -249,16 +249,17 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
     # ids: record -> (draw, face); per pixel the nearest sample
     one = s == 1
     single = len(geoms) == 1
-    # one draw call shaded by a program, one sample or MSAA: its pass writes the pixel ids too
-    fused_ids = (single and isinstance(draws[0].fragment, FragmentProgram) and ch == FragmentProgram.channels
-                 and mode in ("none", "msaa"))
+    # one draw call shaded by a program, one sample or MSAA: no id pass; the pixel ids are derived
+    # from the visibility buffer on access (and the MSAA depth comes from the program pass)
+    lazy_ids = (single and isinstance(draws[0].fragment, FragmentProgram) and ch == FragmentProgram.channels
+                and mode in ("none", "msaa"))
     depth = depth_buf[:, :, 0] if one else np.empty((h, w), np.float32)
-    tri = np.empty((h, w), np.int32)
+    tri = None if lazy_ids else np.empty((h, w), np.int32)
     drw = None if single else np.empty((h, w), np.int32)  # one draw call: derived from tri on access
     # per-sample ids: for one draw call derived from the record ids on access
     sample_face = np.empty((0, 0, 0) if one or single else (h, w, s), np.int32)
     sample_draw = np.empty((h, w, s) if not one and len(geoms) > 1 else (0, 0, 0), np.int32)
-    if not fused_ids:
+    if not lazy_ids:
         if single:
             rec_face = geoms[0].rec_face
         else:
@@ -278,7 +279,7 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
             target[:] = clear32
     for k, (d, g) in enumerate(zip(draws, geoms)):
         shade_draw(k, d, g, bases[k], id_buf, depth_buf, offsets, mode, ch, clear, target, filter_is_box=box,
-                   ids=(tri, depth) if fused_ids else None)
+                   depth_out=depth if lazy_ids and not one else None)
 
     if mode == "none":
         color = target[:, :, 0, :]
@@ -291,12 +292,12 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
         sample_color = target
         color = resolve(target, offsets, filter, filter_radius)
     return Framebuffer(
-        color=np.ascontiguousarray(color, dtype=np.float32), depth=depth, triangle_id=tri, _draw_id=drw,
-        sample_offsets=offsets, antialias=mode,
-        sample_depth=None if one else depth_buf, _sample_triangle_id=None if one or single else sample_face,
-        _sample_records=id_buf if not one and single else None,
-        _record_face=geoms[0].rec_face if not one and single else None,
-        sample_draw_id=None if one or len(geoms) < 2 else sample_draw, sample_color=sample_color)
+        color=np.ascontiguousarray(color, dtype=np.float32), depth=depth, sample_offsets=offsets, antialias=mode,
+        sample_depth=None if one else depth_buf, sample_draw_id=None if one or len(geoms) < 2 else sample_draw,
+        sample_color=sample_color, _triangle_id=tri, _draw_id=drw,
+        _sample_triangle_id=None if one or single else sample_face,
+        _records=id_buf if single and (lazy_ids or not one) else None,
+        _record_face=geoms[0].rec_face if single else None)
 
 
 def rasterize(clip_positions, faces, *, width, height, samples=1, fragment=None, attributes=None,

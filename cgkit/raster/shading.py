@@ -42,26 +42,24 @@ def _colors(draw, frags, channels, k):
 
 
 def shade_draw(k, draw, geometry, lo, id_buf, depth_buf, offsets, antialias, channels, clear, target,
-               filter_is_box=True, ids=None):
+               filter_is_box=True, depth_out=None):
     """Shade the visible samples of draw call ``k`` (records ``[lo, lo + T)``) into ``target``.
 
     ``target`` is (H*W, C) pixel colors for MSAA with the box filter
     (accumulated with weight coverage/S), else (H, W, S, C) sample colors
     (one sample, SSAA, MSAA with another filter). Uncovered samples of a
-    (H, W, S, C) target receive ``clear`` (except for MSAA). ``ids``, only
-    for a single draw call shaded by a :class:`FragmentProgram` with one
-    sample or MSAA: ``(face_out, depth_out)`` (H, W), which receive the
-    per-pixel face ids (and, for MSAA, the minimum sample depth) in the same
-    pass.
+    (H, W, S, C) target receive ``clear`` (except for MSAA). ``depth_out``
+    (H, W), only for a single draw call shaded by a :class:`FragmentProgram`
+    with MSAA: receives the per-pixel minimum sample depth in the same pass.
     """
     h, w, s = id_buf.shape
     hi = lo + geometry.n_records
     if isinstance(draw.fragment, FragmentProgram) and channels == FragmentProgram.channels:
         _shade_program(draw.fragment, geometry, lo, hi, id_buf, depth_buf, offsets, antialias, clear, target,
-                       filter_is_box, ids)
+                       filter_is_box, depth_out)
         return
-    if ids is not None:
-        raise ValueError("`ids` are only written by the program path")
+    if depth_out is not None:
+        raise ValueError("`depth_out` is only written by the program path")
     if antialias == "msaa" and s > 1:
         counts = np.empty((h, w), np.int64)
         F.msaa_count_kernel(id_buf, lo, hi, counts)
@@ -130,22 +128,21 @@ def shade_draw(k, draw, geometry, lo, id_buf, depth_buf, offsets, antialias, cha
         F.gather_colors_kernel(id_buf, lo, hi, offs, colors, clear, target)
 
 
-def _shade_program(prog, g, lo, hi, id_buf, depth_buf, offsets, antialias, clear, target, filter_is_box, ids):
+def _shade_program(prog, g, lo, hi, id_buf, depth_buf, offsets, antialias, clear, target, filter_is_box, depth_out):
     """A :class:`FragmentProgram` shaded inside the deferred pass (no fragment arrays)."""
     h, w, s = id_buf.shape
     sfx = np.ascontiguousarray(offsets[:, 0])
     sfy = np.ascontiguousarray(offsets[:, 1])
     geo = (g.rec_face, g.rec_map, g.rec_xy, g.faces, g.vscr, g.side_clip, g.side_map, w, h)
     prog_args = (prog.kind, prog.params, prog.normals, prog.positions)
-    no_ids = np.empty((0, 0), np.int32)
     if antialias == "msaa" and s > 1:
-        face_out, depth_out = ids if ids is not None else (no_ids, np.empty((0, 0), np.float32))
+        if depth_out is None:
+            depth_out = np.empty((0, 0), np.float32)
         if filter_is_box:
             P.program_msaa_kernel(id_buf, depth_buf, lo, hi, sfx, sfy, *geo, *prog_args, False, target,
-                                  np.empty((0, 0, 0, 3), np.float32), face_out, depth_out)
+                                  np.empty((0, 0, 0, 3), np.float32), depth_out)
         else:
             P.program_msaa_kernel(id_buf, depth_buf, lo, hi, sfx, sfy, *geo, *prog_args, True,
-                                  np.empty((0, 3), np.float32), target, face_out, depth_out)
+                                  np.empty((0, 3), np.float32), target, depth_out)
     else:
-        P.program_samples_kernel(id_buf, lo, hi, sfx, sfy, *geo, *prog_args, np.ascontiguousarray(clear), target,
-                                 no_ids if ids is None else ids[0])
+        P.program_samples_kernel(id_buf, lo, hi, sfx, sfy, *geo, *prog_args, np.ascontiguousarray(clear), target)
