@@ -4,7 +4,11 @@ Both renderers draw the same mesh with the same camera, resolution, depth test
 (LESS) and per-pixel shading (normalized interpolated normal, headlight
 ``0.1 + 0.7 max(0, N.L) + 0.2 max(0, N.H)^32``), and both deliver float32 color
 (H, W, 3) and depth (H, W) as numpy arrays; that read-back is inside the timed
-call. Each renderer runs in a spawned process of its own
+call. cgkit shades through ``render_mesh(mode='shaded')``, whose head-light
+formula is a built-in fragment program (:mod:`cgkit.raster.programs`) compiled
+like OpenGL's shader and run inside the deferred pass; a Python fragment
+function over :class:`~cgkit.raster.Fragments` batches would add the fragment
+arrays. Each renderer runs in a spawned process of its own
 (:class:`benchmarks._harness.ProcessRunner`; PITFALLS.md), and the two are
 timed interleaved, round by round. OpenGL's geometry upload (vertex and index
 buffers) and framebuffer creation happen once when a row is prepared, as an
