@@ -11,7 +11,9 @@ The pipeline, stage by stage as in the course:
 4. framebuffer operations: strict ``less`` depth test per sample (equal
    depths keep the earlier triangle and the earlier draw call);
 5. deferred fragment processing (:func:`shade_draw`): one fragment-function
-   call per draw call with only the visible samples; then the resolve.
+   call per draw call with only the visible samples, or, for a built-in
+   :class:`~cgkit.raster.programs.FragmentProgram`, shading inside the
+   deferred kernel with no fragment arrays; then the resolve.
 """
 
 from __future__ import annotations
@@ -183,7 +185,9 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
     the snapped vertices. Visible samples store a record id (triangle or
     clipped piece); afterwards each draw call's fragment function is called
     once with all of its visible fragments (deferred shading: overdraw costs
-    no shading). The box resolve averages the pixel's samples.
+    no shading). A :class:`~cgkit.raster.programs.FragmentProgram` is shaded
+    inside the deferred kernel instead (same colors, no fragment arrays).
+    The box resolve averages the pixel's samples.
 
     Examples
     --------
