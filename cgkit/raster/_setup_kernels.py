@@ -322,7 +322,8 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
                 rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map,
                 ts, ntx, oxmin, oxmax, oymin, oymax, counts):
     """One pass over all faces: face ``f`` writes record slot ``f`` (``rec_face[f] = -1``
-    when it is rejected, culled, of zero area or clipped); the pieces of clipped
+    when it is rejected, culled, of zero area, clipped, or (with binning) its
+    bounding box holds no sample); the pieces of clipped
     face ``clip_faces[i]`` go to slots ``F + piece_off[i] ...`` and side entries
     ``piece_off[i] ...``.
 
@@ -367,6 +368,13 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
             r = _triangle_setup(x0, y0, x1, y1, x2, y2, d0, d1, d2, width, height, cull)
             if r == 0:
                 continue
+            if binning:  # the sample offsets are known: a triangle between the samples gets no record
+                sx0 = max(-((oxmax - min(x0, min(x1, x2))) // SUBPIXEL), 0)
+                sx1 = min((max(x0, max(x1, x2)) - oxmin) // SUBPIXEL, width - 1)
+                sy0 = max(-((oymax - min(y0, min(y1, y2))) // SUBPIXEL), 0)
+                sy1 = min((max(y0, max(y1, y2)) - oymin) // SUBPIXEL, height - 1)
+                if sx0 > sx1 or sy0 > sy1:
+                    continue
             if r == 1:
                 _write_record(f, f, -1, x0, y0, x1, y1, x2, y2, d0, d1, d2, vscr[i0, 0], vscr[i0, 1],
                               vscr[i1, 0], vscr[i1, 1], vscr[i2, 0], vscr[i2, 1], rec_face, rec_map, rec_xy,
