@@ -88,6 +88,9 @@ def _owned(a, b):
     return a > 0 or (a == 0 and b < 0)
 
 
+#: Bin entries whose records are gathered at a time before rasterizing them.
+GATHER = 256
+
 #: Bounding-box width (pixels, minus one) from which rows are walked as exact spans;
 #: narrower triangles test each sample.
 SPAN_MIN = 8  # one sample per pixel
@@ -176,114 +179,126 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
         e0s = np.empty(ns, np.int64)
         e1s = np.empty(ns, np.int64)
         e2s = np.empty(ns, np.int64)
-        for k in range(b0, b1):
-            t = bins[k]
-            x0 = np.int64(rec_xy[t, 0])
-            y0 = np.int64(rec_xy[t, 1])
-            x1 = np.int64(rec_xy[t, 2])
-            y1 = np.int64(rec_xy[t, 3])
-            x2 = np.int64(rec_xy[t, 4])
-            y2 = np.int64(rec_xy[t, 5])
-            lo_x = min(x0, min(x1, x2))
-            hi_x = max(x0, max(x1, x2))
-            lo_y = min(y0, min(y1, y2))
-            hi_y = max(y0, max(y1, y2))
-            px0 = max(lo_x // SUBPIXEL, tx0)
-            px1 = min(hi_x // SUBPIXEL, tx1)
-            py0 = max(lo_y // SUBPIXEL, ty0)
-            py1 = min(hi_y // SUBPIXEL, ty1)
-            if px0 > px1 or py0 > py1:
-                continue
-            # edge i is opposite vertex i: E_i = A_i X + B_i Y + C_i, >= 0 inside (CCW)
-            a0 = y1 - y2
-            b0_ = x2 - x1
-            a1 = y2 - y0
-            b1_ = x0 - x2
-            a2 = y0 - y1
-            b2_ = x1 - x0
-            c0 = -(a0 * x1 + b0_ * y1) - (0 if _owned(a0, b0_) else 1)
-            c1 = -(a1 * x2 + b1_ * y2) - (0 if _owned(a1, b1_) else 1)
-            c2 = -(a2 * x0 + b2_ * y0) - (0 if _owned(a2, b2_) else 1)
-            for s in range(ns):
-                e0s[s] = a0 * sox[s] + b0_ * soy[s]
-                e1s[s] = a1 * sox[s] + b1_ * soy[s]
-                e2s[s] = a2 * sox[s] + b2_ * soy[s]
-            pa = rec_plane[t, 0]
-            pb = rec_plane[t, 1]
-            pc = rec_plane[t, 2]
-            step0 = a0 << SUBPIXEL_BITS
-            step1 = a1 << SUBPIXEL_BITS
-            step2 = a2 << SUBPIXEL_BITS
-            tid = np.int32(t + id_base)
-            if mode == 0 and px1 - px0 >= span_min:
-                # the covered span of each row (per sample) follows exactly from the three edge
-                # functions (integer division); its samples need only the depth test
-                n = px1 - px0 + 1
+        gxy = np.empty((GATHER, 6), np.int32)
+        gpl = np.empty((GATHER, 3))
+        for g0 in range(b0, b1, GATHER):
+            g1 = min(g0 + GATHER, b1)
+            # gather the chunk's records first: independent loads, many cache misses in flight
+            # (a soup's bins reference records all over memory)
+            for k in range(g0, g1):
+                t = bins[k]
+                for q in range(6):
+                    gxy[k - g0, q] = rec_xy[t, q]
+                for q in range(3):
+                    gpl[k - g0, q] = rec_plane[t, q]
+            for k in range(g0, g1):
+                t = bins[k]
+                x0 = np.int64(gxy[k - g0, 0])
+                y0 = np.int64(gxy[k - g0, 1])
+                x1 = np.int64(gxy[k - g0, 2])
+                y1 = np.int64(gxy[k - g0, 3])
+                x2 = np.int64(gxy[k - g0, 4])
+                y2 = np.int64(gxy[k - g0, 5])
+                lo_x = min(x0, min(x1, x2))
+                hi_x = max(x0, max(x1, x2))
+                lo_y = min(y0, min(y1, y2))
+                hi_y = max(y0, max(y1, y2))
+                px0 = max(lo_x // SUBPIXEL, tx0)
+                px1 = min(hi_x // SUBPIXEL, tx1)
+                py0 = max(lo_y // SUBPIXEL, ty0)
+                py1 = min(hi_y // SUBPIXEL, ty1)
+                if px0 > px1 or py0 > py1:
+                    continue
+                # edge i is opposite vertex i: E_i = A_i X + B_i Y + C_i, >= 0 inside (CCW)
+                a0 = y1 - y2
+                b0_ = x2 - x1
+                a1 = y2 - y0
+                b1_ = x0 - x2
+                a2 = y0 - y1
+                b2_ = x1 - x0
+                c0 = -(a0 * x1 + b0_ * y1) - (0 if _owned(a0, b0_) else 1)
+                c1 = -(a1 * x2 + b1_ * y2) - (0 if _owned(a1, b1_) else 1)
+                c2 = -(a2 * x0 + b2_ * y0) - (0 if _owned(a2, b2_) else 1)
+                for s in range(ns):
+                    e0s[s] = a0 * sox[s] + b0_ * soy[s]
+                    e1s[s] = a1 * sox[s] + b1_ * soy[s]
+                    e2s[s] = a2 * sox[s] + b2_ * soy[s]
+                pa = gpl[k - g0, 0]
+                pb = gpl[k - g0, 1]
+                pc = gpl[k - g0, 2]
+                step0 = a0 << SUBPIXEL_BITS
+                step1 = a1 << SUBPIXEL_BITS
+                step2 = a2 << SUBPIXEL_BITS
+                tid = np.int32(t + id_base)
+                if mode == 0 and px1 - px0 >= span_min:
+                    # the covered span of each row (per sample) follows exactly from the three edge
+                    # functions (integer division); its samples need only the depth test
+                    n = px1 - px0 + 1
+                    for py in range(py0, py1 + 1):
+                        yf = py << SUBPIXEL_BITS
+                        xf = px0 << SUBPIXEL_BITS
+                        r0 = a0 * xf + b0_ * yf + c0
+                        r1 = a1 * xf + b1_ * yf + c1
+                        r2 = a2 * xf + b2_ * yf + c2
+                        row = (py - ty0) * tw - tx0 + px0
+                        for s in range(ns):
+                            k0, k1 = _span(r0 + e0s[s], step0, 0, n - 1)
+                            k0, k1 = _span(r1 + e1s[s], step1, k0, k1)
+                            k0, k1 = _span(r2 + e2s[s], step2, k0, k1)
+                            cx = sfx[s]
+                            dy = pb * (py + sfy[s])  # the depth below is summed in the per-sample path's order
+                            for k in range(k0, k1 + 1):
+                                d = np.float32(pa * (px0 + k + cx) + dy + pc)
+                                q = (row + k) * ns + s
+                                if d < zb[q]:
+                                    zb[q] = d
+                                    ib[q] = tid
+                    continue
+                if ns == 1 and mode == 0:
+                    # one sample per pixel, narrow triangle: the edge test with the sample offset folded in
+                    cx = sfx[0]
+                    for py in range(py0, py1 + 1):
+                        yf = py << SUBPIXEL_BITS
+                        xf = px0 << SUBPIXEL_BITS
+                        r0 = a0 * xf + b0_ * yf + c0 + e0s[0]
+                        r1 = a1 * xf + b1_ * yf + c1 + e1s[0]
+                        r2 = a2 * xf + b2_ * yf + c2 + e2s[0]
+                        row = (py - ty0) * tw - tx0
+                        dy = pb * (py + sfy[0])
+                        for px in range(px0, px1 + 1):
+                            if (r0 | r1 | r2) >= 0:
+                                d = np.float32(pa * (px + cx) + dy + pc)
+                                if d < zb[row + px]:
+                                    zb[row + px] = d
+                                    ib[row + px] = tid
+                            r0 += step0
+                            r1 += step1
+                            r2 += step2
+                    continue
                 for py in range(py0, py1 + 1):
                     yf = py << SUBPIXEL_BITS
                     xf = px0 << SUBPIXEL_BITS
                     r0 = a0 * xf + b0_ * yf + c0
                     r1 = a1 * xf + b1_ * yf + c1
                     r2 = a2 * xf + b2_ * yf + c2
-                    row = (py - ty0) * tw - tx0 + px0
-                    for s in range(ns):
-                        k0, k1 = _span(r0 + e0s[s], step0, 0, n - 1)
-                        k0, k1 = _span(r1 + e1s[s], step1, k0, k1)
-                        k0, k1 = _span(r2 + e2s[s], step2, k0, k1)
-                        cx = sfx[s]
-                        dy = pb * (py + sfy[s])  # the depth below is summed in the per-sample path's order
-                        for k in range(k0, k1 + 1):
-                            d = np.float32(pa * (px0 + k + cx) + dy + pc)
-                            q = (row + k) * ns + s
-                            if d < zb[q]:
-                                zb[q] = d
-                                ib[q] = tid
-                continue
-            if ns == 1 and mode == 0:
-                # one sample per pixel, narrow triangle: the edge test with the sample offset folded in
-                cx = sfx[0]
-                for py in range(py0, py1 + 1):
-                    yf = py << SUBPIXEL_BITS
-                    xf = px0 << SUBPIXEL_BITS
-                    r0 = a0 * xf + b0_ * yf + c0 + e0s[0]
-                    r1 = a1 * xf + b1_ * yf + c1 + e1s[0]
-                    r2 = a2 * xf + b2_ * yf + c2 + e2s[0]
                     row = (py - ty0) * tw - tx0
-                    dy = pb * (py + sfy[0])
                     for px in range(px0, px1 + 1):
-                        if (r0 | r1 | r2) >= 0:
-                            d = np.float32(pa * (px + cx) + dy + pc)
-                            if d < zb[row + px]:
-                                zb[row + px] = d
-                                ib[row + px] = tid
+                        for s in range(ns):
+                            e0 = r0 + e0s[s]
+                            e1 = r1 + e1s[s]
+                            e2 = r2 + e2s[s]
+                            if (e0 | e1 | e2) >= 0:
+                                q = (row + px) * ns + s
+                                if mode == 2:
+                                    ib[q] += 1
+                                    continue
+                                d = np.float32(pa * (px + sfx[s]) + pb * (py + sfy[s]) + pc)
+                                if d < zb[q] or mode == 1:
+                                    zb[q] = d
+                                    ib[q] = tid
                         r0 += step0
                         r1 += step1
                         r2 += step2
-                continue
-            for py in range(py0, py1 + 1):
-                yf = py << SUBPIXEL_BITS
-                xf = px0 << SUBPIXEL_BITS
-                r0 = a0 * xf + b0_ * yf + c0
-                r1 = a1 * xf + b1_ * yf + c1
-                r2 = a2 * xf + b2_ * yf + c2
-                row = (py - ty0) * tw - tx0
-                for px in range(px0, px1 + 1):
-                    for s in range(ns):
-                        e0 = r0 + e0s[s]
-                        e1 = r1 + e1s[s]
-                        e2 = r2 + e2s[s]
-                        if (e0 | e1 | e2) >= 0:
-                            q = (row + px) * ns + s
-                            if mode == 2:
-                                ib[q] += 1
-                                continue
-                            d = np.float32(pa * (px + sfx[s]) + pb * (py + sfy[s]) + pc)
-                            if d < zb[q] or mode == 1:
-                                zb[q] = d
-                                ib[q] = tid
-                    r0 += step0
-                    r1 += step1
-                    r2 += step2
         for yy in range(th):  # tile rows back into the framebuffer rows (contiguous copies)
             drow = depth_buf[ty0 + yy].reshape(-1)
             irow = id_buf[ty0 + yy].reshape(-1)
