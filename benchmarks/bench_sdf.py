@@ -8,7 +8,7 @@
    marching cubes of the same grid. Targets: < 10% of the points evaluated,
    >= 5x faster.
 
-Run: ``python -m benchmarks.bench_sdf [--quick]``.
+Run: ``python -m benchmarks.bench_sdf [--quick] [--only evaluation|sparse] [--out DIR]``.
 """
 
 from __future__ import annotations
@@ -123,6 +123,16 @@ def main(argv=None):
     out = None
     if "--out" in argv:
         out = argv[argv.index("--out") + 1]
+    only = argv[argv.index("--only") + 1] if "--only" in argv else None
+    if only not in (None, "evaluation", "sparse"):
+        raise SystemExit(f"--only takes evaluation or sparse; got {only!r}")
+    if only in (None, "evaluation"):
+        _evaluation(quick, out)
+    if only in (None, "sparse"):
+        _sparse(quick, out)
+
+
+def _evaluation(quick, out):
     ev = Table("sdf_evaluation", "SDF tree evaluation: fused numba kernel vs chunked numpy closures",
                ["nodes", "dtype", "points", "fused", "numpy", "fused_mpts_s", "numpy_mpts_s", "speedup",
                 "fused_mem", "numpy_mem"],
@@ -130,6 +140,9 @@ def main(argv=None):
                      "Memory: peak extra RSS of one call (output array included). Target speedup >= 5.")
     bench_evaluation(ev, quick)
     ev.write(out)
+
+
+def _sparse(quick, out):
     sp = Table("sdf_sparse", "Sparse SDF meshing vs dense evaluation + marching cubes",
                ["grid", "nodes", "faces", "same_faces", "evaluated", "sparse", "dense", "speedup"],
                notes="float32 samples. sparse = cull blocks by the Lipschitz bound, evaluate near the surface, "

@@ -43,7 +43,9 @@ def evaluate(sdf, points, *, method: str = "fused", dtype=None, chunk_size: int 
     method : {"fused", "numpy"}
         Generated numba kernel, or the numpy reference path.
     dtype : {None, float32, float64}
-        Working and output precision of the fused path (float64 by default).
+        Precision of the points and of the output (float64 by default). The
+        fused kernel computes the tree in float64 either way and rounds each
+        result once.
     chunk_size : int
         Points per chunk of the numpy path (bounds its temporaries).
 
@@ -56,17 +58,20 @@ def evaluate(sdf, points, *, method: str = "fused", dtype=None, chunk_size: int 
     dt = _dtype(dtype)
     chunk = int(as_scalar("chunk_size", chunk_size, lo=1))
     p = as_points("points", points, sdf.dim, dtype=dt, finite=False)
-    if p.size and nonfinite_count_kernel(p.reshape(-1)):
-        check_finite("points", p)  # raises, naming the first bad entry
     out = np.empty(p.shape[0], dtype=dt)
     if p.shape[0] == 0:
         return out
     if method == "numpy" or sdf.dim != 3 or not sdf.is_fusable:
+        if nonfinite_count_kernel(p.reshape(-1)):
+            check_finite("points", p)  # raises, naming the first bad entry
         for s in range(0, p.shape[0], chunk):
             out[s:s + chunk] = sdf._np(np.asarray(p[s:s + chunk], dtype=np.float64))
         return out
     mod, consts = _codegen.fused(sdf)
-    mod.sdf_points_kernel(p, consts.astype(dt), out)
+    # The kernel counts non-finite points while it evaluates (one pass over the
+    # input); their values are discarded by the raise.
+    if mod.sdf_points_kernel(p, consts, out):
+        check_finite("points", p)  # raises, naming the first bad entry
     return out
 
 
@@ -145,7 +150,7 @@ def evaluate_blocks(sdf, offsets, block_shape, *, origin, spacing, dtype=np.floa
     if out.size:
         mod.sdf_grid_kernel(np.ascontiguousarray(origin, dtype=np.float64),
                             np.ascontiguousarray(spacing, dtype=np.float64),
-                            np.ascontiguousarray(offsets, dtype=np.int64), consts.astype(dtype), out)
+                            np.ascontiguousarray(offsets, dtype=np.int64), consts, out)
     return out
 
 

@@ -84,6 +84,15 @@ def test_every_node_type_is_fused_once():
     p = np.random.default_rng(5).uniform(-1.2, 1.2, (4000, 3))
     ref = im.evaluate(tree, p, method="numpy")
     np.testing.assert_allclose(im.evaluate(tree, p), ref, rtol=0, atol=1e-12)
+    # The fused kernel evaluates non-finite points before the caller raises: no node
+    # may crash on them (this tree has every node type; the level set indexes a grid).
+    ls = im.level_set_from_function(im.sphere(0.4), (6, 7, 8), origin=(-0.5, -0.5, -0.5), spacing=0.2)
+    for t in (tree, ls | b):
+        for bad in (np.nan, np.inf, -np.inf):
+            q = p[:64].copy()
+            q[::3, 1] = bad
+            with pytest.raises(ValueError, match="points"):
+                im.evaluate(t, q)
 
 
 def test_kernels_are_cached_by_structure_not_parameters():
@@ -107,6 +116,8 @@ def test_float32_evaluation_and_grids_agree_with_reference():
     f32 = im.evaluate(tree, p, dtype=np.float32)
     assert f32.dtype == np.float32
     np.testing.assert_allclose(f32, tree(p), atol=2e-6)
+    # Fused float32 computes in float64 and rounds once, as the numpy path does.
+    np.testing.assert_array_max_ulp(f32, im.evaluate(tree, p, dtype=np.float32, method="numpy"), 1)
     shape, o, h = (9, 7, 5), (-1.0, -0.9, -0.8), (0.25, 0.3, 0.4)
     g = im.evaluate_grid(tree, shape, origin=o, spacing=h)
     assert g.shape == shape
@@ -141,3 +152,19 @@ def test_empty_and_rejected_inputs():
         im.evaluate_grid(s, (2, 2))
     with pytest.raises(TypeError, match="sdf"):
         im.evaluate(lambda p: p[:, 0], np.zeros((1, 3)))
+
+
+@pytest.mark.parametrize("method", ["fused", "numpy"])
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_evaluate_rejects_one_nonfinite_coordinate_among_many(method, dtype, bad):
+    """The fused kernel counts non-finite points in its evaluation pass: a single bad
+    coordinate anywhere (each axis, first, middle and last point) must still raise."""
+    s = im.sphere(0.5) | im.box(0.3)
+    p = np.random.default_rng(0).uniform(-1, 1, (70_001, 3))
+    for row, col in [(0, 0), (35_000, 1), (70_000, 2)]:
+        q = p.copy()
+        q[row, col] = bad
+        with pytest.raises(ValueError, match="points"):
+            im.evaluate(s, q, method=method, dtype=dtype)
+    assert np.isfinite(im.evaluate(s, p, method=method, dtype=dtype)).all()
