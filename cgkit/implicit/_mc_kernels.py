@@ -42,21 +42,37 @@ def emit_serial_kernel(values, level, spacing, origin, row_voff, row_foff, row_e
                        verts, normals, faces, edge_code, want_codes):
     """The emitting pass in the calling thread."""
     _emit_chunk(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_main,
-                verts, normals, faces, edge_code, want_codes, 0, values.shape[0])
+                verts, normals, faces, edge_code, want_codes, 0, values.shape[0], np.zeros(3, np.int64), True)
 
 
 @pjit
-def count_kernel(values, level, n_chunks, row_vertices, row_faces, row_extra, flags):
+def count_kernel(values, level, items, n_chunks, row_vertices, row_faces, row_extra, flags):
     """Counting pass: owned vertices, triangles and extra vertices per row (i, j).
 
-    ``flags[c]`` gets bit 0 when chunk c met a non-finite value and bit 1 when a
-    cell had a corner exactly at the level (vertices merged on nodes).
+    ``values`` holds one or more grids of the same shape, (nb, nx, ny, nz);
+    work item t is slabs ``[items[t, 1], items[t, 2])`` of grid ``items[t, 0]``
+    (a whole grid split in slab ranges, or many small grids, one item each).
+    The items are run in ``n_chunks`` parallel chunks, each allocating its
+    scratch once. ``row_*`` have shape (nb, nx, ny). ``flags[t]`` gets bit 0
+    when item t met a non-finite value and bit 1 when a cell had a corner
+    exactly at the level (vertices merged on nodes).
     """
-    nx = values.shape[0]
+    m, ny, nz = items.shape[0], values.shape[2], values.shape[3]
     for c in prange(n_chunks):
-        i0 = c * nx // n_chunks
-        i1 = (c + 1) * nx // n_chunks
-        flags[c] = _count_chunk(values, level, i0, i1, row_vertices, row_faces, row_extra)
+        scratch = count_scratch_kernel(ny, nz)
+        for t in range(c * m // n_chunks, (c + 1) * m // n_chunks):
+            b = items[t, 0]
+            flags[t] = count_range_kernel(values[b], level, items[t, 1], items[t, 2], row_vertices[b],
+                                          row_faces[b], row_extra[b], scratch)
+
+
+@jit
+def count_scratch_kernel(ny, nz):
+    """Scratch arrays of the counting pass over slabs of shape (ny, nz)."""
+    return (np.zeros((ny, nz), dtype=np.uint8), np.zeros((ny, nz), dtype=np.uint8),
+            np.zeros(ny, dtype=np.int64), np.zeros(ny, dtype=np.int64), np.zeros(nz, dtype=np.uint8),
+            np.zeros(nz, dtype=np.uint8), np.empty(8), np.empty(4, dtype=np.int64), np.empty((12, 3)),
+            np.empty((MAX_TRIS, 3), dtype=np.int64), np.empty((MAX_EXTRA, 3)))
 
 
 @jit
@@ -64,17 +80,27 @@ def _count_chunk(values, level, i0, i1, row_vertices, row_faces, row_extra):
     nx, ny, nz = values.shape
     if i0 >= i1:
         return 0
-    s0 = np.zeros((ny, nz), dtype=np.uint8)
-    s1 = np.zeros((ny, nz), dtype=np.uint8)
-    u0 = np.zeros(ny, dtype=np.int64)
-    u1 = np.zeros(ny, dtype=np.int64)
-    bits = np.zeros(nz, dtype=np.uint8)
-    col = np.zeros(nz, dtype=np.uint8)
-    s = np.empty(8)
-    partner = np.empty(4, dtype=np.int64)
-    pos = np.empty((12, 3))
-    tris = np.empty((MAX_TRIS, 3), dtype=np.int64)
-    extra_pos = np.empty((MAX_EXTRA, 3))
+    return count_range_kernel(values, level, i0, i1, row_vertices, row_faces, row_extra,
+                              count_scratch_kernel(ny, nz))
+
+
+@jit
+def count_range_kernel(values, level, i0, i1, row_vertices, row_faces, row_extra, scratch):
+    """Counting pass over slabs [i0, i1) with caller-owned scratch (see ``count_scratch_kernel``).
+
+    Scratch is re-zeroed first, so reusing it across calls (one allocation
+    for many small grids) behaves exactly like fresh arrays.
+    """
+    nx, ny, nz = values.shape
+    if i0 >= i1:
+        return 0
+    s0, s1, u0, u1, bits, col, s, partner, pos, tris, extra_pos = scratch
+    s0[:, :] = 0
+    s1[:, :] = 0
+    u0[:] = 0
+    u1[:] = 0
+    bits[:] = 0
+    col[:] = 0
     merged = False
     ok = sign_plane_kernel(values, level, i0, s0, u0)
     for i in range(i0, i1):
@@ -117,44 +143,71 @@ def _count_chunk(values, level, i0, i1, row_vertices, row_faces, row_extra):
 
 
 @pjit
-def emit_kernel(values, level, spacing, origin, n_chunks, row_voff, row_foff, row_eoff, n_main,
-                verts, normals, faces, edge_code, want_codes):
-    """Emitting pass: write vertices, normals and faces at the offsets of the counting pass."""
-    nx = values.shape[0]
+def emit_kernel(values, level, spacing, origin, items, n_chunks, offs, row_voff, row_foff, row_eoff, n_main,
+                verts, normals, faces, edge_code, want_codes, want_normals):
+    """Emitting pass: write vertices, normals and faces at the offsets of the counting pass.
+
+    Grids and work items as in ``count_kernel``; the ``row_*`` offsets are
+    global over all grids. Grid b's vertices are placed at ``origin +
+    (offs[b] + index + t) * spacing`` (``offs`` zero for a whole grid).
+    """
+    m, ny, nz = items.shape[0], values.shape[2], values.shape[3]
     for c in prange(n_chunks):
-        i0 = c * nx // n_chunks
-        i1 = (c + 1) * nx // n_chunks
-        _emit_chunk(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_main,
-                    verts, normals, faces, edge_code, want_codes, i0, i1)
+        scratch = emit_scratch_kernel(ny, nz)
+        for t in range(c * m // n_chunks, (c + 1) * m // n_chunks):
+            b = items[t, 0]
+            emit_range_kernel(values[b], level, spacing, origin, row_voff[b], row_foff[b], row_eoff[b], n_main,
+                              verts, normals, faces, edge_code, want_codes, items[t, 1], items[t, 2], offs[b],
+                              want_normals, scratch)
 
 
 @jit
-def _emit_chunk(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_main,
-                verts, normals, faces, edge_code, want_codes, i0, i1):
-    nx, ny, nz = values.shape
-    if i0 >= i1:
-        return
-    s0 = np.zeros((ny, nz), dtype=np.uint8)
-    s1 = np.zeros((ny, nz), dtype=np.uint8)
-    s2 = np.zeros((ny, nz), dtype=np.uint8)
-    u0 = np.zeros(ny, dtype=np.int64)
-    u1 = np.zeros(ny, dtype=np.int64)
-    u2 = np.zeros(ny, dtype=np.int64)
-    b0 = np.zeros((ny, nz), dtype=np.uint8)
-    b1 = np.zeros((ny, nz), dtype=np.uint8)
+def emit_scratch_kernel(ny, nz):
+    """Scratch arrays of the emitting pass over slabs of shape (ny, nz)."""
+    planes = np.zeros((5, ny, nz), dtype=np.uint8)  # sign planes s0, s1, s2 and bit planes b0, b1
+    summaries = np.zeros((3, ny), dtype=np.int64)
     # Prefix rows and first ids of grid rows (i + dx, j + dy), slot [dx, (j + dy) & 1].
     cum = np.zeros((2, 2, nz + 1), dtype=np.int64)
     cum_row = np.full((2, 2), -1, dtype=np.int64)
     row_base = np.zeros((2, 2), dtype=np.int64)
     col = np.zeros(nz, dtype=np.uint8)
-    s = np.empty(8)
-    partner = np.empty(4, dtype=np.int64)
-    pos = np.empty((12, 3))
-    tris = np.empty((MAX_TRIS, 3), dtype=np.int64)
-    extra_pos = np.empty((MAX_EXTRA, 3))
-    gid = np.empty(EXTRA_BASE + MAX_EXTRA, dtype=np.int64)
-    loop_ids = np.empty(12, dtype=np.int64)
-    lp = np.empty((12, 3))
+    return (planes, summaries, cum, cum_row, row_base, col, np.empty(8), np.empty(4, dtype=np.int64),
+            np.empty((12, 3)), np.empty((MAX_TRIS, 3), dtype=np.int64), np.empty((MAX_EXTRA, 3)),
+            np.empty(EXTRA_BASE + MAX_EXTRA, dtype=np.int64), np.empty(12, dtype=np.int64), np.empty((12, 3)))
+
+
+@jit
+def _emit_chunk(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_main,
+                verts, normals, faces, edge_code, want_codes, i0, i1, ioff, want_normals):
+    nx, ny, nz = values.shape
+    if i0 >= i1:
+        return
+    emit_range_kernel(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_main, verts, normals,
+                      faces, edge_code, want_codes, i0, i1, ioff, want_normals, emit_scratch_kernel(ny, nz))
+
+
+@jit
+def emit_range_kernel(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_main,
+                      verts, normals, faces, edge_code, want_codes, i0, i1, ioff, want_normals, scratch):
+    """Emitting pass over slabs [i0, i1) with caller-owned scratch (see ``emit_scratch_kernel``).
+
+    ``ioff``: integer index of ``values[0, 0, 0]`` in the grid the positions
+    refer to (see ``write_row_vertices_kernel``; zeros for a whole grid);
+    ``want_normals`` False leaves ``normals`` unwritten. Scratch is re-zeroed
+    first, so reuse across calls behaves exactly like fresh arrays.
+    """
+    nx, ny, nz = values.shape
+    if i0 >= i1:
+        return
+    planes, summaries, cum, cum_row, row_base, col, s, partner, pos, tris, extra_pos, gid, loop_ids, lp = scratch
+    planes[:, :, :] = 0
+    summaries[:, :] = 0
+    cum[:, :, :] = 0
+    cum_row[:, :] = -1
+    row_base[:, :] = 0
+    col[:] = 0
+    s0, s1, s2, b0, b1 = planes[0], planes[1], planes[2], planes[3], planes[4]
+    u0, u1, u2 = summaries[0], summaries[1], summaries[2]
     sign_plane_kernel(values, level, i0, s0, u0)
     if i0 + 1 < nx:
         sign_plane_kernel(values, level, i0 + 1, s1, u1)
@@ -185,7 +238,8 @@ def _emit_chunk(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_
                         row_base[dx, par] = row_voff[i + dx, jj]
             if own:
                 write_row_vertices_kernel(values, level, i, j, spacing, origin, b0[j], cum[0, j & 1],
-                                          row_voff[i, j], verts, normals, edge_code, want_codes)
+                                          row_voff[i, j], verts, normals, edge_code, want_codes, ioff,
+                                          want_normals)
             if not cells:
                 continue
             fid = row_foff[i, j]
@@ -219,10 +273,11 @@ def _emit_chunk(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_
                                                            extra_pos, True)
                 for m in range(nxe):
                     gid[EXTRA_BASE + m] = xid + m
-                    verts[xid + m, 0] = origin[0] + (i + extra_pos[m, 0]) * spacing[0]
-                    verts[xid + m, 1] = origin[1] + (j + extra_pos[m, 1]) * spacing[1]
-                    verts[xid + m, 2] = origin[2] + (k + extra_pos[m, 2]) * spacing[2]
-                    trilinear_normal_kernel(values, i, j, k, spacing, extra_pos[m], normals, xid + m)
+                    verts[xid + m, 0] = origin[0] + (ioff[0] + i + extra_pos[m, 0]) * spacing[0]
+                    verts[xid + m, 1] = origin[1] + (ioff[1] + j + extra_pos[m, 1]) * spacing[1]
+                    verts[xid + m, 2] = origin[2] + (ioff[2] + k + extra_pos[m, 2]) * spacing[2]
+                    if want_normals:
+                        trilinear_normal_kernel(values, i, j, k, spacing, extra_pos[m], normals, xid + m)
                 xid += nxe
                 for m in range(nt):
                     for q in range(3):

@@ -19,61 +19,70 @@ from ._mc_cube import _CORNER_OFFSETS, _EDGE_AXIS, _EDGE_CORNERS
 
 
 @jit
-def _node_gradient(values, i, j, k, spacing, g):
-    """Central differences (one-sided at the border) of the raw values at node (i, j, k)."""
+def _axis_difference(values, i, j, k, a, h):
+    """Central difference (one-sided at the border) of the raw values at node (i, j, k) along axis a."""
     nx, ny, nz = values.shape
-    for a in range(3):
-        if a == 0:
-            x, n = np.int64(i), nx
-        elif a == 1:
-            x, n = np.int64(j), ny
-        else:
-            x, n = np.int64(k), nz
-        lo = x - 1 if x > 0 else x
-        hi = x + 1 if x + 1 < n else x
-        il, jl, kl = np.int64(i), np.int64(j), np.int64(k)
-        ih, jh, kh = il, jl, kl
-        if a == 0:
-            il, ih = lo, hi
-        elif a == 1:
-            jl, jh = lo, hi
-        else:
-            kl, kh = lo, hi
-        g[a] = (np.float64(values[ih, jh, kh]) - np.float64(values[il, jl, kl])) / ((hi - lo) * spacing[a])
+    if a == 0:
+        x, n = np.int64(i), nx
+    elif a == 1:
+        x, n = np.int64(j), ny
+    else:
+        x, n = np.int64(k), nz
+    lo = x - 1 if x > 0 else x
+    hi = x + 1 if x + 1 < n else x
+    il, jl, kl = np.int64(i), np.int64(j), np.int64(k)
+    ih, jh, kh = il, jl, kl
+    if a == 0:
+        il, ih = lo, hi
+    elif a == 1:
+        jl, jh = lo, hi
+    else:
+        kl, kh = lo, hi
+    return (np.float64(values[ih, jh, kh]) - np.float64(values[il, jl, kl])) / ((hi - lo) * h)
 
 
 @jit
-def _normalize_into(out, row, g, fallback):
-    nrm = np.sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2])
+def _node_gradient(values, i, j, k, spacing):
+    """Grid gradient (gx, gy, gz) at node (i, j, k); scalars, so no scratch array per call."""
+    return (_axis_difference(values, i, j, k, 0, spacing[0]), _axis_difference(values, i, j, k, 1, spacing[1]),
+            _axis_difference(values, i, j, k, 2, spacing[2]))
+
+
+@jit
+def _normalize_into(out, row, gx, gy, gz, fx, fy, fz):
+    """``out[row] = g / |g|``, or the fallback f when g vanishes or is not finite."""
+    nrm = np.sqrt(gx * gx + gy * gy + gz * gz)
     if nrm > 0.0 and np.isfinite(nrm):
-        for d in range(3):
-            out[row, d] = g[d] / nrm
+        out[row, 0], out[row, 1], out[row, 2] = gx / nrm, gy / nrm, gz / nrm
     else:
-        for d in range(3):
-            out[row, d] = fallback[d]
+        out[row, 0], out[row, 1], out[row, 2] = fx, fy, fz
 
 
 @jit
 def write_row_vertices_kernel(values, level, i, j, spacing, origin, bits, cum, base, verts, normals,
-                        edge_code, want_codes):
+                              edge_code, want_codes, ioff, want_normals):
+    """Vertices (and normals, codes) owned by row (i, j), written from id ``base``.
+
+    Positions are ``origin + (ioff + index + t) * spacing``: ``ioff`` is the
+    integer index of ``values[0, 0, 0]`` in a larger grid (zeros for a whole
+    grid), added before ``t`` so that a block of a grid places its vertices
+    with the same arithmetic as the whole grid does.
+    """
     nx, ny, nz = values.shape
-    g0 = np.empty(3)
-    g1 = np.empty(3)
-    g = np.empty(3)
-    fb = np.zeros(3)
     for k in range(nz):
         b = bits[k]
         if (b & 15) == 0:
             continue
         vid = base + cum[k]
-        px = origin[0] + i * spacing[0]
-        py = origin[1] + j * spacing[1]
-        pz = origin[2] + k * spacing[2]
+        gi, gj, gk = ioff[0] + i, ioff[1] + j, ioff[2] + k
+        px = origin[0] + gi * spacing[0]
+        py = origin[1] + gj * spacing[1]
+        pz = origin[2] + gk * spacing[2]
         if b & 8:
             verts[vid, 0], verts[vid, 1], verts[vid, 2] = px, py, pz
-            _node_gradient(values, i, j, k, spacing, g)
-            fb[0], fb[1], fb[2] = 0.0, 0.0, 1.0
-            _normalize_into(normals, vid, g, fb)
+            if want_normals:
+                gx, gy, gz = _node_gradient(values, i, j, k, spacing)
+                _normalize_into(normals, vid, gx, gy, gz, 0.0, 0.0, 1.0)
             if want_codes:
                 edge_code[vid] = ((i * ny + j) * nz + k) * 4 + 3
             vid += 1
@@ -86,18 +95,18 @@ def write_row_vertices_kernel(values, level, i, j, spacing, origin, bits, cum, b
             t = s0 / (s0 - s1)
             verts[vid, 0], verts[vid, 1], verts[vid, 2] = px, py, pz
             if a == 0:
-                verts[vid, 0] = origin[0] + (i + t) * spacing[0]
+                verts[vid, 0] = origin[0] + (gi + t) * spacing[0]
             elif a == 1:
-                verts[vid, 1] = origin[1] + (j + t) * spacing[1]
+                verts[vid, 1] = origin[1] + (gj + t) * spacing[1]
             else:
-                verts[vid, 2] = origin[2] + (k + t) * spacing[2]
-            _node_gradient(values, i, j, k, spacing, g0)
-            _node_gradient(values, i1, j1, k1, spacing, g1)
-            for d in range(3):
-                g[d] = (1.0 - t) * g0[d] + t * g1[d]
-                fb[d] = 0.0
-            fb[a] = 1.0 if s1 > s0 else -1.0
-            _normalize_into(normals, vid, g, fb)
+                verts[vid, 2] = origin[2] + (gk + t) * spacing[2]
+            if want_normals:
+                ax, ay, az = _node_gradient(values, i, j, k, spacing)
+                bx, by, bz = _node_gradient(values, i1, j1, k1, spacing)
+                f = 1.0 if s1 > s0 else -1.0
+                _normalize_into(normals, vid, (1.0 - t) * ax + t * bx, (1.0 - t) * ay + t * by,
+                                (1.0 - t) * az + t * bz, f if a == 0 else 0.0, f if a == 1 else 0.0,
+                                f if a == 2 else 0.0)
             if want_codes:
                 edge_code[vid] = ((i * ny + j) * nz + k) * 4 + a
             vid += 1
@@ -133,15 +142,16 @@ def global_id_kernel(e_local, j, k, b0, b1, cum, row_base):
 @jit
 def trilinear_normal_kernel(values, i, j, k, spacing, p, out, row):
     """Normal at local point p of cell (i, j, k): trilinear blend of the corner gradients."""
-    g = np.zeros(3)
-    gc = np.empty(3)
+    gx = 0.0
+    gy = 0.0
+    gz = 0.0
     for c in range(8):
         w = 1.0
         for d in range(3):
             w *= p[d] if _CORNER_OFFSETS[c, d] == 1 else 1.0 - p[d]
-        _node_gradient(values, i + _CORNER_OFFSETS[c, 0], j + _CORNER_OFFSETS[c, 1],
-                       k + _CORNER_OFFSETS[c, 2], spacing, gc)
-        for d in range(3):
-            g[d] += w * gc[d]
-    fb = np.array([0.0, 0.0, 1.0])
-    _normalize_into(out, row, g, fb)
+        cx, cy, cz = _node_gradient(values, i + _CORNER_OFFSETS[c, 0], j + _CORNER_OFFSETS[c, 1],
+                                    k + _CORNER_OFFSETS[c, 2], spacing)
+        gx += w * cx
+        gy += w * cy
+        gz += w * cz
+    _normalize_into(out, row, gx, gy, gz, 0.0, 0.0, 1.0)

@@ -170,8 +170,11 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
     n_chunks = min(nx, 2 * num_threads())
     # The counting pass classifies every value and checks finiteness on the way.
     if parallel:
+        # One grid split into n_chunks slab ranges (work items of the kernels).
+        items = np.array([(0, c * nx // n_chunks, (c + 1) * nx // n_chunks) for c in range(n_chunks)],
+                         dtype=np.int64)
         chunk_flags = np.zeros(n_chunks, dtype=np.int64)
-        count_kernel(a, lev, n_chunks, row_v, row_f, row_x, chunk_flags)
+        count_kernel(a[None], lev, items, n_chunks, row_v[None], row_f[None], row_x[None], chunk_flags)
         flags = int(np.bitwise_or.reduce(chunk_flags))
     else:
         flags = int(count_serial_kernel(a, lev, row_v, row_f, row_x))
@@ -187,8 +190,8 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
     faces = np.empty((n_faces, 3), dtype=np.int64)
     codes = np.empty(n_main if refine is not None else 1, dtype=np.int64)
     if parallel:
-        emit_kernel(a, lev, sp, org, n_chunks, row_v, row_f, row_x, n_main, verts, normals, faces, codes,
-                    refine is not None)
+        emit_kernel(a[None], lev, sp, org, items, n_chunks, np.zeros((1, 3), dtype=np.int64), row_v[None],
+                    row_f[None], row_x[None], n_main, verts, normals, faces, codes, refine is not None, True)
     else:
         emit_serial_kernel(a, lev, sp, org, row_v, row_f, row_x, n_main, verts, normals, faces, codes,
                            refine is not None)

@@ -14,6 +14,7 @@ import numpy as np
 from .._validate import as_points, as_positive_int, as_scalar, check_choice
 from ..mesh.mesh import Mesh
 from .evaluate import _check_node, _dtype, evaluate, evaluate_grid, gradient
+from ._mc_mesh import trusted_mesh
 from .marching_cubes import marching_cubes
 from .sparse import SparseStats, sparse_marching_cubes
 
@@ -130,7 +131,10 @@ def mesh_sdf(sdf, *, bounds=None, resolution=64, spacing=None, mode: str = "auto
         g = gradient(sdf, verts, spacing=sp)
         n = np.linalg.norm(g, axis=1, keepdims=True)
         nrm = np.where(n > 0, g / np.where(n > 0, n, 1.0), np.array([0.0, 0.0, 1.0]))
-        mesh = Mesh(verts, faces, normals=nrm)
+        # Valid by construction (finite float64 vertices, int64 faces indexing
+        # them, unit normals): skip Mesh's validating copies.
+        mesh = trusted_mesh(np.ascontiguousarray(verts, dtype=np.float64),
+                            np.ascontiguousarray(faces, dtype=np.int64), np.ascontiguousarray(nrm))
     return (mesh, stats) if return_stats else mesh
 
 

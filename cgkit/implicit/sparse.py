@@ -11,14 +11,14 @@ Pipeline (the dense result's grid, block by block):
 2. Evaluate. Each surviving block's ``(block_size + 1)^3`` samples, with the
    same fused grid kernel and integer-first point formula as the dense grid,
    so shared samples are bit-identical to the dense grid's.
-3. Mesh. Blocks with a sign change are packed along x into one array, each
-   framed by a copy of its first and last sample plane, and meshed by one
-   :func:`~cgkit.implicit.marching_cubes.marching_cubes` call. Cells between
-   a block plane and its copy repeat a face pattern, so every triangle they
-   make has a vertex off the block: faces with such a vertex are dropped.
-   Edge vertices are welded across blocks by their global edge and placed
-   with the dense path's own arithmetic, ``i + t``, ``t = s0 / (s0 - s1)``;
-   the rare cell-centre vertices are re-placed from a one-cell call.
+3. Mesh. Blocks with a sign change are meshed each as its own grid by the
+   marching-cubes passes (the same parallel kernels as a dense call, with
+   one work item per block; one prefix sum over all blocks gives every block
+   its output offsets). Vertices are placed with the
+   dense path's own arithmetic, ``(offset + i) + t``, ``t = s0 / (s0 - s1)``,
+   and welded across blocks by their global edge or node; coincident
+   opposite faces (at-level layers) are cancelled after the weld, as the
+   dense call does.
 
 Every cell of the grid lies in exactly one block and marching cubes decides a
 cell from its 8 samples alone, so the result has exactly the dense mesh's
@@ -33,9 +33,12 @@ import math
 
 import numpy as np
 
+from .._numba import num_threads
 from .evaluate import evaluate, evaluate_blocks
-from ._sparse_kernels import vertex_codes_kernel
-from .marching_cubes import marching_cubes
+from ._mc_mesh import cancel_coincident_faces
+from ._mc_kernels import count_kernel, emit_kernel
+from ._sparse_kernels import keep_faces_kernel, weld_keys_kernel
+from .marching_cubes import _exclusive_prefix, _raise_nonfinite
 
 __all__ = ["SparseStats", "sparse_marching_cubes"]
 
@@ -130,29 +133,53 @@ def sparse_marching_cubes(sdf, shape, origin, spacing, *, block_size=8, dtype=np
     stats = SparseStats(int(evaluated), dense, int(len(mixed)), int(len(offs)))
     if len(offs) == 0:
         return np.zeros((0, 3)), np.zeros((0, 3), np.int64), stats
-    verts, faces = _mesh_packed(vals, offs, shape, B)
+    verts, faces = _mesh_blocks(np.ascontiguousarray(vals), np.ascontiguousarray(offs, dtype=np.int64),
+                                shape, B)
     return verts, faces, stats
 
 
-def _mesh_packed(vals, offs, shape, B):
-    """Mesh all blocks in one call, re-meshing alone the few whose vertices it cannot tell apart."""
-    pos, key, faces, ambiguous = _mesh_part(vals, offs, shape, B, framed=True)
-    parts = [(pos, key, faces[~np.isin(faces[:, 3], ambiguous)][:, :3])]
-    n_keys = len(key)
-    for b in ambiguous:
-        p2, k2, f2, _ = _mesh_part(vals[b:b + 1], offs[b:b + 1], shape, B, framed=False)
-        k2 = np.where(k2 < 0, k2 - n_keys, k2)  # keep centre-vertex keys unique
-        n_keys += len(k2)
-        parts.append((p2, k2, f2[:, :3]))
-    # Weld: one vertex per global edge or node; centre vertices stay unique.
-    base = np.cumsum([0] + [len(p[1]) for p in parts])
-    pos = np.concatenate([p[0] for p in parts])
-    key = np.concatenate([p[1] for p in parts])
-    faces = np.concatenate([p[2] + b for p, b in zip(parts, base)])
+def _mesh_blocks(vals, offs, shape, B):
+    """Marching cubes of each block on its own, then one weld by global edge.
+
+    Returns global index-space vertex positions (V, 3) and faces (F, 3).
+    """
+    nb, n = len(vals), B + 1
+    rv = np.zeros((nb, n, n), dtype=np.int64)
+    rf = np.zeros((nb, n, n), dtype=np.int64)
+    rx = np.zeros((nb, n, n), dtype=np.int64)
+    flags = np.zeros(nb, dtype=np.int64)
+    # One work item per block, in small chunks (blocks differ in cost).
+    items = np.zeros((nb, 3), dtype=np.int64)
+    items[:, 0] = np.arange(nb)
+    items[:, 2] = n
+    n_chunks = min(nb, 16 * num_threads())
+    count_kernel(vals, 0.0, items, n_chunks, rv, rf, rx, flags)
+    fl = int(np.bitwise_or.reduce(flags))
+    if fl & 1:
+        _raise_nonfinite(vals)
+    n_main, n_faces, n_extra = int(rv.sum()), int(rf.sum()), int(rx.sum())
+    if n_faces == 0:
+        return np.zeros((0, 3)), np.zeros((0, 3), np.int64)
+    voff, foff, xoff = (_exclusive_prefix(r) for r in (rv, rf, rx))
+    verts = np.empty((n_main + n_extra, 3))
+    faces = np.empty((n_faces, 3), dtype=np.int64)
+    codes = np.empty(n_main, dtype=np.int64)
+    # Unit spacing and zero origin: positions in global index space; no grid normals.
+    emit_kernel(vals, 0.0, np.ones(3), np.zeros(3), items, n_chunks, offs, voff, foff, xoff, n_main, verts,
+                np.empty((1, 3)), faces, codes, True, False)
+    # Cells past the grid's end (blocks filled with copies of the last plane)
+    # make only triangles with a vertex off the grid: those are dropped.
+    # Weld key of an edge or node vertex: its global code; extra (cell)
+    # vertices stay unique.
+    vstart = np.zeros(nb + 1, dtype=np.int64)
+    np.cumsum(rv.reshape(nb, -1).sum(1), out=vstart[1:])
+    key = np.empty(len(verts), dtype=np.int64)
+    valid = np.empty(len(verts), dtype=np.bool_)
+    weld_keys_kernel(codes, verts, offs, vstart, n, shape, key, valid)
+    used = np.zeros(len(verts), dtype=np.bool_)
+    faces = faces[:keep_faces_kernel(faces, valid, used)]
     if len(faces) == 0:
         return np.zeros((0, 3)), np.zeros((0, 3), np.int64)
-    used = np.zeros(len(key), bool)
-    used[faces.reshape(-1)] = True
     ids = np.flatnonzero(used)
     k = key[ids]
     order = np.argsort(k, kind="stable")
@@ -160,61 +187,9 @@ def _mesh_packed(vals, offs, shape, B):
     new = np.empty(len(ks), bool)
     new[:1] = True
     new[1:] = ks[1:] != ks[:-1]
-    label = np.cumsum(new) - 1
     remap = np.full(len(key), -1, np.int64)
-    remap[ids[order]] = label
-    return pos[ids[order[new]]], remap[faces]
-
-
-def _mesh_part(vals, offs, shape, B, framed):
-    """Marching cubes of blocks packed along x.
-
-    Returns per-vertex exact global index-space positions and weld keys, faces
-    (F, 4) as (v0, v1, v2, block) restricted to block cells, and the blocks
-    whose vertices are ambiguous in the packed frame.
-    """
-    nblk = len(vals)
-    if framed:  # planes per block: copy of plane 0, planes 0..B, copy of plane B
-        S = B + 3
-        packed = np.empty((nblk, S, B + 1, B + 1), dtype=vals.dtype)
-        packed[:, 1:B + 2] = vals
-        packed[:, 0] = vals[:, 0]
-        packed[:, B + 2] = vals[:, B]
-        packed = packed.reshape(nblk * S, B + 1, B + 1)
-    else:
-        S = B + 1
-        packed = np.ascontiguousarray(vals.reshape(nblk * S, B + 1, B + 1))
-    mesh = marching_cubes(packed, level=0.0)
-    v = np.asarray(mesh.vertices)
-    f = np.asarray(mesh.faces)
-    if len(f) == 0:
-        return np.zeros((0, 3)), np.zeros(0, np.int64), np.zeros((0, 4), np.int64), np.zeros(0, np.int64)
-    pos = np.empty((len(v), 3))
-    key = np.empty(len(v), np.int64)
-    flags = np.empty(len(v), np.uint8)
-    vertex_codes_kernel(packed, np.ascontiguousarray(v), np.ascontiguousarray(offs, dtype=np.int64), S,
-                        1 if framed else 0, B, np.asarray(shape, dtype=np.int64), pos, key, flags)
-    valid = (flags & 1).astype(bool)
-    f = f[valid[f].all(1)]
-    centre = np.flatnonzero(flags & 2)
-    if len(centre):
-        used = np.zeros(len(v), bool)
-        used[f.reshape(-1)] = True
-        for n in centre[used[centre]]:
-            cell = np.floor(v[n]).astype(np.int64)
-            pos[n] = _centre_vertex(packed, cell, v[n], pos[n])
-        key[centre] = -1 - centre  # centre vertices are never shared
-    blk = np.minimum(np.floor(v[:, 0]).astype(np.int64) // S, nblk - 1)
-    ambiguous = np.unique(blk[(flags & 4).astype(bool)])
-    faces = np.column_stack([f, blk[f[:, 0]]])
-    return pos, key, faces, ambiguous
-
-
-def _centre_vertex(packed, cell, v_packed, g):
-    """Exact global position of a cell-centre vertex, re-made by meshing its cell alone."""
-    i, j, k = cell
-    one = marching_cubes(np.ascontiguousarray(packed[i:i + 2, j:j + 2, k:k + 2]), level=0.0)
-    cand = np.asarray(one.vertices)
-    inner = cand[np.sum((cand != 0.0) & (cand != 1.0), axis=1) >= 1]
-    pick = inner[np.argmin(np.abs(inner - (v_packed - cell)).sum(1))]
-    return g + pick
+    remap[ids[order]] = np.cumsum(new) - 1
+    faces = remap[faces]
+    if fl & 2:  # at-level nodes: opposite coincident faces may meet across blocks
+        faces = cancel_coincident_faces(faces)
+    return verts[ids[order[new]]], faces

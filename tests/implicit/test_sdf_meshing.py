@@ -26,6 +26,22 @@ def test_sparse_mesh_equals_dense_mesh_exactly(make, res):
     assert ds.fraction == 1.0 and ss.dense_points == ds.dense_points
 
 
+@pytest.mark.parametrize("block_size", [4, 8])
+def test_sparse_mesh_cancels_an_at_level_sheet_on_a_block_boundary(block_size):
+    """max(box, -|x|) is 0 on the grid plane x = 0, negative on both sides: the two
+    coincident, opposite sheets there cancel. The plane is a block boundary, so the
+    sheets come from different blocks and must cancel after the weld."""
+    sdf = im.box(0.7) & (im.plane((1.0, 0.0, 0.0)) | im.plane((-1.0, 0.0, 0.0)))
+    kw = dict(bounds=((-1, -1, -1), (1, 1, 1)), resolution=16)
+    dense = im.mesh_sdf(sdf, mode="dense", **kw)
+    sparse = im.mesh_sdf(sdf, mode="sparse", block_size=block_size, **kw)
+    assert _same_triangles(dense, sparse)
+    f = np.asarray(sparse.faces)
+    assert len(np.unique(np.sort(f, axis=1), axis=0)) == len(f)  # no duplicate faces
+    e = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    assert len(np.unique(e, axis=0)) == len(e) and len(np.unique(np.sort(e, axis=1), axis=0)) * 2 == len(e)
+
+
 def test_sparse_mesh_evaluates_a_small_fraction_at_higher_resolution():
     sdf = SCENE()
     m, st = im.mesh_sdf(sdf, bounds=((-1, -1, -1), (1, 1, 1)), resolution=128, mode="sparse",
