@@ -29,6 +29,9 @@ from ._mc_vertices import global_id_kernel, trilinear_normal_kernel, write_row_v
 # Below this many nodes the passes run serially: waking numba's thread pool costs
 # more than the work (tens of milliseconds on a loaded machine).
 PARALLEL_MIN_NODES = 1 << 21
+# The emitting pass also runs in parallel on smaller grids once the counting pass has
+# found this many triangles (a few milliseconds of serial work).
+PARALLEL_MIN_FACES = 1 << 15
 
 
 @jit

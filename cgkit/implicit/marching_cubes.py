@@ -7,8 +7,8 @@ import numpy as np
 from .._validate import as_scalar, as_vector, check_choice
 from ..mesh.mesh import Mesh
 from .._numba import num_threads
-from ._mc_kernels import (PARALLEL_MIN_NODES, count_kernel, count_serial_kernel, emit_kernel,
-                          emit_serial_kernel)
+from ._mc_kernels import (PARALLEL_MIN_FACES, PARALLEL_MIN_NODES, count_kernel, count_serial_kernel,
+                          emit_kernel, emit_serial_kernel)
 from ._mc_mesh import cancel_coincident_faces, trusted_mesh
 from ._mc_refine import refine_crossings
 
@@ -168,11 +168,11 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
     row_x = np.zeros((nx, ny), dtype=np.int64)
     parallel = a.size >= PARALLEL_MIN_NODES and num_threads() > 1
     n_chunks = min(nx, 2 * num_threads())
+    # One grid split into n_chunks slab ranges (work items of the parallel kernels).
+    items = np.array([(0, c * nx // n_chunks, (c + 1) * nx // n_chunks) for c in range(n_chunks)],
+                     dtype=np.int64)
     # The counting pass classifies every value and checks finiteness on the way.
     if parallel:
-        # One grid split into n_chunks slab ranges (work items of the kernels).
-        items = np.array([(0, c * nx // n_chunks, (c + 1) * nx // n_chunks) for c in range(n_chunks)],
-                         dtype=np.int64)
         chunk_flags = np.zeros(n_chunks, dtype=np.int64)
         count_kernel(a[None], lev, items, n_chunks, row_v[None], row_f[None], row_x[None], chunk_flags)
         flags = int(np.bitwise_or.reduce(chunk_flags))
@@ -189,7 +189,9 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
     normals = np.empty((n_total, 3))
     faces = np.empty((n_faces, 3), dtype=np.int64)
     codes = np.empty(n_main if refine is not None else 1, dtype=np.int64)
-    if parallel:
+    # A small grid with a dense surface (a gyroid) still has enough emitting work
+    # to be worth the thread pool: decide on the counted faces, not the nodes.
+    if parallel or (n_faces >= PARALLEL_MIN_FACES and num_threads() > 1 and nx > 1):
         emit_kernel(a[None], lev, sp, org, items, n_chunks, np.zeros((1, 3), dtype=np.int64), row_v[None],
                     row_f[None], row_x[None], n_main, verts, normals, faces, codes, refine is not None, True)
     else:
