@@ -1,12 +1,14 @@
 """Numba kernels of marching cubes: a counting pass, then an emitting pass.
 
-Both passes run in parallel over chunks of consecutive x-slabs (``prange``),
-walking each slab row by row (a row is the line of nodes (i, j, :)). Within
-a chunk the sign planes of slabs i, i + 1 (and i + 2 for emitting) are reused
-from one slab to the next, so each value is classified about once per pass.
-Output sizes are known exactly after the counting pass (per row: owned
-vertices, triangles, extra vertices), so nothing grows; the scratch memory is
-a few (ny, nz) byte planes per chunk and the (nx, ny) count tables.
+Both passes run in parallel (``prange``) over work items: ranges of
+consecutive x-slabs of one grid, or many small grids of one shape (the blocks
+of sparse SDF meshing), one item each. A slab is walked row by row (a row is
+the line of nodes (i, j, :)); within an item the sign planes of slabs i,
+i + 1 (and i + 2 for emitting) are reused from one slab to the next, so each
+value is classified about once per pass. Output sizes are known exactly after
+the counting pass (per row: owned vertices, triangles, extra vertices), so
+nothing grows; the scratch memory is a few (ny, nz) byte planes per parallel
+chunk of items (allocated once per chunk, not per item) and the count tables.
 
 The counting pass also checks that every value is finite (the check costs
 one subtraction per value inside the classification it has to do anyway); the
@@ -35,17 +37,25 @@ PARALLEL_MIN_FACES = 1 << 15
 
 
 @jit
-def count_serial_kernel(values, level, row_vertices, row_faces, row_extra):
-    """The counting pass in the calling thread; returns the flags of ``count_kernel``."""
-    return _count_chunk(values, level, 0, values.shape[0], row_vertices, row_faces, row_extra)
+def count_serial_kernel(values, level, items, row_vertices, row_faces, row_extra, flags):
+    """The counting pass in the calling thread (arguments as ``count_kernel``)."""
+    scratch = count_scratch_kernel(values.shape[2], values.shape[3])
+    for t in range(items.shape[0]):
+        b = items[t, 0]
+        flags[t] = count_range_kernel(values[b], level, items[t, 1], items[t, 2], row_vertices[b],
+                                      row_faces[b], row_extra[b], scratch)
 
 
 @jit
-def emit_serial_kernel(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_main,
-                       verts, normals, faces, edge_code, want_codes):
-    """The emitting pass in the calling thread."""
-    _emit_chunk(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_main,
-                verts, normals, faces, edge_code, want_codes, 0, values.shape[0], np.zeros(3, np.int64), True)
+def emit_serial_kernel(values, level, spacing, origin, items, offs, row_voff, row_foff, row_eoff, n_main,
+                       verts, normals, faces, edge_code, want_codes, want_normals):
+    """The emitting pass in the calling thread (arguments as ``emit_kernel``)."""
+    scratch = emit_scratch_kernel(values.shape[2], values.shape[3])
+    for t in range(items.shape[0]):
+        b = items[t, 0]
+        emit_range_kernel(values[b], level, spacing, origin, row_voff[b], row_foff[b], row_eoff[b], n_main,
+                          verts, normals, faces, edge_code, want_codes, items[t, 1], items[t, 2], offs[b],
+                          want_normals, scratch)
 
 
 @pjit
@@ -76,15 +86,6 @@ def count_scratch_kernel(ny, nz):
             np.zeros(ny, dtype=np.int64), np.zeros(ny, dtype=np.int64), np.zeros(nz, dtype=np.uint8),
             np.zeros(nz, dtype=np.uint8), np.empty(8), np.empty(4, dtype=np.int64), np.empty((12, 3)),
             np.empty((MAX_TRIS, 3), dtype=np.int64), np.empty((MAX_EXTRA, 3)))
-
-
-@jit
-def _count_chunk(values, level, i0, i1, row_vertices, row_faces, row_extra):
-    nx, ny, nz = values.shape
-    if i0 >= i1:
-        return 0
-    return count_range_kernel(values, level, i0, i1, row_vertices, row_faces, row_extra,
-                              count_scratch_kernel(ny, nz))
 
 
 @jit
@@ -177,16 +178,6 @@ def emit_scratch_kernel(ny, nz):
     return (planes, summaries, cum, cum_row, row_base, col, np.empty(8), np.empty(4, dtype=np.int64),
             np.empty((12, 3)), np.empty((MAX_TRIS, 3), dtype=np.int64), np.empty((MAX_EXTRA, 3)),
             np.empty(EXTRA_BASE + MAX_EXTRA, dtype=np.int64), np.empty(12, dtype=np.int64), np.empty((12, 3)))
-
-
-@jit
-def _emit_chunk(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_main,
-                verts, normals, faces, edge_code, want_codes, i0, i1, ioff, want_normals):
-    nx, ny, nz = values.shape
-    if i0 >= i1:
-        return
-    emit_range_kernel(values, level, spacing, origin, row_voff, row_foff, row_eoff, n_main, verts, normals,
-                      faces, edge_code, want_codes, i0, i1, ioff, want_normals, emit_scratch_kernel(ny, nz))
 
 
 @jit

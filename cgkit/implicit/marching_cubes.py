@@ -172,12 +172,12 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
     items = np.array([(0, c * nx // n_chunks, (c + 1) * nx // n_chunks) for c in range(n_chunks)],
                      dtype=np.int64)
     # The counting pass classifies every value and checks finiteness on the way.
+    chunk_flags = np.zeros(n_chunks, dtype=np.int64)
     if parallel:
-        chunk_flags = np.zeros(n_chunks, dtype=np.int64)
         count_kernel(a[None], lev, items, n_chunks, row_v[None], row_f[None], row_x[None], chunk_flags)
-        flags = int(np.bitwise_or.reduce(chunk_flags))
     else:
-        flags = int(count_serial_kernel(a, lev, row_v, row_f, row_x))
+        count_serial_kernel(a[None], lev, items, row_v[None], row_f[None], row_x[None], chunk_flags)
+    flags = int(np.bitwise_or.reduce(chunk_flags))
     if flags & 1:
         _raise_nonfinite(a)
     n_main, n_faces, n_extra = int(row_v.sum()), int(row_f.sum()), int(row_x.sum())
@@ -195,8 +195,9 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
         emit_kernel(a[None], lev, sp, org, items, n_chunks, np.zeros((1, 3), dtype=np.int64), row_v[None],
                     row_f[None], row_x[None], n_main, verts, normals, faces, codes, refine is not None, True)
     else:
-        emit_serial_kernel(a, lev, sp, org, row_v, row_f, row_x, n_main, verts, normals, faces, codes,
-                           refine is not None)
+        emit_serial_kernel(a[None], lev, sp, org, items, np.zeros((1, 3), dtype=np.int64), row_v[None],
+                           row_f[None], row_x[None], n_main, verts, normals, faces, codes, refine is not None,
+                           True)
     if flags & 2:
         faces = cancel_coincident_faces(faces)
     if refine is not None:

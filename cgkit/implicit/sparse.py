@@ -36,7 +36,7 @@ import numpy as np
 from .._numba import num_threads
 from .evaluate import evaluate, evaluate_blocks
 from ._mc_mesh import cancel_coincident_faces
-from ._mc_kernels import count_kernel, emit_kernel
+from ._mc_kernels import PARALLEL_MIN_NODES, count_kernel, count_serial_kernel, emit_kernel, emit_serial_kernel
 from ._sparse_kernels import keep_faces_kernel, weld_keys_kernel
 from .marching_cubes import _exclusive_prefix, _raise_nonfinite
 
@@ -153,7 +153,11 @@ def _mesh_blocks(vals, offs, shape, B):
     items[:, 0] = np.arange(nb)
     items[:, 2] = n
     n_chunks = min(nb, 16 * num_threads())
-    count_kernel(vals, 0.0, items, n_chunks, rv, rf, rx, flags)
+    parallel = vals.size >= PARALLEL_MIN_NODES and num_threads() > 1
+    if parallel:
+        count_kernel(vals, 0.0, items, n_chunks, rv, rf, rx, flags)
+    else:
+        count_serial_kernel(vals, 0.0, items, rv, rf, rx, flags)
     fl = int(np.bitwise_or.reduce(flags))
     if fl & 1:
         _raise_nonfinite(vals)
@@ -165,8 +169,11 @@ def _mesh_blocks(vals, offs, shape, B):
     faces = np.empty((n_faces, 3), dtype=np.int64)
     codes = np.empty(n_main, dtype=np.int64)
     # Unit spacing and zero origin: positions in global index space; no grid normals.
-    emit_kernel(vals, 0.0, np.ones(3), np.zeros(3), items, n_chunks, offs, voff, foff, xoff, n_main, verts,
-                np.empty((1, 3)), faces, codes, True, False)
+    args = (voff, foff, xoff, n_main, verts, np.empty((1, 3)), faces, codes, True, False)
+    if parallel:
+        emit_kernel(vals, 0.0, np.ones(3), np.zeros(3), items, n_chunks, offs, *args)
+    else:
+        emit_serial_kernel(vals, 0.0, np.ones(3), np.zeros(3), items, offs, *args)
     # Cells past the grid's end (blocks filled with copies of the last plane)
     # make only triangles with a vertex off the grid: those are dropped.
     # Weld key of an edge or node vertex: its global code; extra (cell)
