@@ -130,7 +130,7 @@ def program_fragments_kernel(kind, params, normals, positions, faces, face, bary
 _CACHE = 31
 
 
-@jit(inline="always")
+@jit
 def _load_record(t, kind, rec_face, rec_map, faces, vscr, normals, positions, cache):
     """Fill ``cache`` for record ``t``; True if its fragments can take the fast path
     (an unclipped record with non-zero unsnapped area)."""
@@ -200,7 +200,7 @@ def _cached_color(kind, params, ie, m, cache, px, py):
     return True, r, g, b
 
 
-@jit(inline="always")
+@jit
 def _full_color(t, px, py, kind, params, ie, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map, hw, hh,
                 normals, positions, bary, dep, fc, dummy):
     """The color of record ``t``'s fragment at (px, py) through the general fragment evaluation."""
@@ -376,13 +376,50 @@ def _shade_row(ids, x0, n, y, lo, hi, cx, py, rec_face, rec_map, rec_xy, faces, 
         i = ie_
 
 
+@jit
+def _ssaa_row(y, id_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map, hw, hh,
+              kind, params, ie, normals, positions, clear, out, cache, bary, dep, fc, dummy):
+    """Row ``y`` of :func:`program_samples_kernel` with several samples: every sample shaded."""
+    h, w, ns = id_buf.shape
+    last = -1
+    fast = False
+    m = -1
+    for x in range(w):
+        for s in range(ns):
+            t = id_buf[y, x, s]
+            if t >= lo and t < hi:
+                r = t - lo
+                if r != last:
+                    last = r
+                    fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
+                    m = rec_map[r]
+                px = x + sfx[s]
+                py = y + sfy[s]
+                ok = False
+                cr = cg = cb = 0.0
+                if fast:
+                    ok, cr, cg, cb = _cached_color(kind, params, ie, m, cache, px, py)
+                if not ok:
+                    cr, cg, cb = _full_color(r, px, py, kind, params, ie, rec_face, rec_map, rec_xy, faces,
+                                             vscr, side_clip, side_map, hw, hh, normals, positions, bary, dep,
+                                             fc, dummy)
+                out[y, x, s, 0] = cr
+                out[y, x, s, 1] = cg
+                out[y, x, s, 2] = cb
+            elif t < 0:
+                out[y, x, s, 0] = clear[0]
+                out[y, x, s, 1] = clear[1]
+                out[y, x, s, 2] = clear[2]
+
+
 @pjit
 def program_samples_kernel(id_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map,
                            width, height, kind, params, normals, positions, clear, out):
     """Shade every sample whose record lies in ``[lo, hi)`` into ``out`` (H, W, S, 3) at
     the sample position (one sample per pixel, SSAA); ``clear`` where no record
-    With one sample, each row is walked as runs of one record, shaded by
-    :func:`_span_colors`."""
+    covers a sample; samples of other draw calls untouched. With one sample each
+    row is walked as runs of one record (:func:`_shade_row`); with several every
+    sample is shaded (:func:`_ssaa_row`)."""
     h, w, ns = id_buf.shape
     hw = 0.5 * width
     hh = 0.5 * height
@@ -394,39 +431,116 @@ def program_samples_kernel(id_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, 
         dummy = np.empty((0, 3))
         cache = np.empty(_CACHE)
         if ns == 1:
-            _shade_row(id_buf[y, :, 0], 0, w, y, lo, hi, sfx[0], y + sfy[0], rec_face, rec_map, rec_xy, faces,
-                       vscr, side_clip, side_map, hw, hh, kind, params, ie, normals, positions, clear, out,
-                       cache, bary, dep, fc, dummy)
+            # np.int64: one specialization (the parallel loop's index may be unsigned)
+            _shade_row(id_buf[y, :, 0], np.int64(0), w, np.int64(y), lo, hi, sfx[0], y + sfy[0], rec_face,
+                       rec_map, rec_xy, faces, vscr, side_clip, side_map, hw, hh, kind, params, ie, normals,
+                       positions, clear, out, cache, bary, dep, fc, dummy)
             continue
-        last = -1
-        fast = False
-        m = -1
+        _ssaa_row(np.int64(y), id_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, faces, vscr, side_clip,
+                  side_map, hw, hh, kind, params, ie, normals, positions, clear, out, cache, bary, dep, fc, dummy)
+
+
+@jit
+def _msaa_row(y, id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, rec_map, rec_xy, faces, vscr, side_clip,
+              side_map, hw, hh, kind, params, ie, normals, positions, per_sample, out_pixels, out_samples, depth_out,
+              want_depth):
+    """Row ``y`` of :func:`program_msaa_kernel` (a function of its own: the span loops are
+    compiled once, outside the parallel loop, with row scratch the compiler knows unaliased)."""
+    h, w, ns = id_buf.shape
+    bary = np.empty((1, 3))
+    dep = np.empty(1)
+    fc = np.empty(1, np.int64)
+    dummy = np.empty((0, 3))
+    cache = np.empty(_CACHE)
+    rgb = np.empty((w, 3))
+    ok = np.empty(w, np.bool_)
+    dd = np.empty(w)
+    lit = np.empty(w)
+    sp = np.empty(w)
+    bs = np.empty(w)
+    if want_depth:
         for x in range(w):
-            for s in range(ns):
-                t = id_buf[y, x, s]
-                if t >= lo and t < hi:
-                    r = t - lo
-                    if r != last:
-                        last = r
-                        fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
-                        m = rec_map[r]
-                    px = x + sfx[s]
-                    py = y + sfy[s]
-                    ok = False
-                    cr = cg = cb = 0.0
-                    if fast:
-                        ok, cr, cg, cb = _cached_color(kind, params, ie, m, cache, px, py)
-                    if not ok:
-                        cr, cg, cb = _full_color(r, px, py, kind, params, ie, rec_face, rec_map, rec_xy, faces,
-                                                 vscr, side_clip, side_map, hw, hh, normals, positions, bary, dep,
-                                                 fc, dummy)
-                    out[y, x, s, 0] = cr
-                    out[y, x, s, 1] = cg
-                    out[y, x, s, 2] = cb
-                elif t < 0:
-                    out[y, x, s, 0] = clear[0]
-                    out[y, x, s, 1] = clear[1]
-                    out[y, x, s, 2] = clear[2]
+            bd = depth_buf[y, x, 0]
+            for q in range(1, ns):
+                bd = min(bd, depth_buf[y, x, q])
+            depth_out[y, x] = bd
+    last = -1
+    fast = False
+    m = -1
+    x = 0
+    while x < w:
+        t = id_buf[y, x, 0]
+        xe = x
+        if not per_sample and t >= lo and t < hi:
+            # the run of pixels from x whose samples all hold record t
+            while xe < w:
+                uniform = True
+                for q in range(ns):
+                    if id_buf[y, xe, q] != t:
+                        uniform = False
+                        break
+                if not uniform:
+                    break
+                xe += 1
+        if xe > x:
+            r = t - lo
+            n = xe - x
+            last = r
+            m = rec_map[r]
+            fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
+            if fast and n >= SPAN_RUN:
+                _span_colors(kind, params, ie, m, cache, x, n, y + cya, cxa, rgb, ok, dd, lit, sp, bs)
+            elif fast:
+                for k in range(n):
+                    ok[k], rgb[k, 0], rgb[k, 1], rgb[k, 2] = _cached_color(kind, params, ie, m, cache,
+                                                                           x + k + cxa, y + cya)
+            else:
+                ok[:n] = False
+            for k in range(n):
+                cr, cg, cb = rgb[k, 0], rgb[k, 1], rgb[k, 2]
+                if not ok[k]:
+                    cr, cg, cb = _full_color(r, x + k + cxa, y + cya, kind, params, ie, rec_face, rec_map,
+                                             rec_xy, faces, vscr, side_clip, side_map, hw, hh, normals,
+                                             positions, bary, dep, fc, dummy)
+                p = y * w + x + k
+                out_pixels[p, 0] += cr
+                out_pixels[p, 1] += cg
+                out_pixels[p, 2] += cb
+            x = xe
+            continue
+        # a pixel with several records (or none of this draw call's): per record, at its centroid
+        p = y * w + x
+        for s in range(ns):
+            t = id_buf[y, x, s]
+            if t < lo or t >= hi or not _first_occurrence(id_buf, y, x, s, t):
+                continue
+            cnt, sx, sy = _record_samples(id_buf, y, x, s, t, sfx, sfy)
+            r = t - lo
+            if r != last:
+                last = r
+                fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
+                m = rec_map[r]
+            px = x + sx / cnt
+            py = y + sy / cnt
+            ok1 = False
+            cr = cg = cb = 0.0
+            if fast:
+                ok1, cr, cg, cb = _cached_color(kind, params, ie, m, cache, px, py)
+            if not ok1:
+                cr, cg, cb = _full_color(r, px, py, kind, params, ie, rec_face, rec_map, rec_xy, faces, vscr,
+                                         side_clip, side_map, hw, hh, normals, positions, bary, dep, fc, dummy)
+            if per_sample:
+                for q in range(s, ns):
+                    if id_buf[y, x, q] == t:
+                        out_samples[y, x, q, 0] = cr
+                        out_samples[y, x, q, 1] = cg
+                        out_samples[y, x, q, 2] = cb
+            else:
+                wt = cnt / ns
+                out_pixels[p, 0] += wt * cr
+                out_pixels[p, 1] += wt * cg
+                out_pixels[p, 2] += wt * cb
+        x += 1
 
 
 @pjit
@@ -455,97 +569,6 @@ def program_msaa_kernel(id_buf, depth_buf, lo, hi, sfx, sfy, rec_face, rec_map, 
     cxa = sx_all / ns
     cya = sy_all / ns
     for y in prange(h):
-        bary = np.empty((1, 3))
-        dep = np.empty(1)
-        fc = np.empty(1, np.int64)
-        dummy = np.empty((0, 3))
-        cache = np.empty(_CACHE)
-        rgb = np.empty((w, 3))
-        ok = np.empty(w, np.bool_)
-        dd = np.empty(w)
-        lit = np.empty(w)
-        sp = np.empty(w)
-        bs = np.empty(w)
-        if want_depth:
-            for x in range(w):
-                bd = depth_buf[y, x, 0]
-                for q in range(1, ns):
-                    bd = min(bd, depth_buf[y, x, q])
-                depth_out[y, x] = bd
-        last = -1
-        fast = False
-        m = -1
-        x = 0
-        while x < w:
-            t = id_buf[y, x, 0]
-            xe = x
-            if not per_sample and t >= lo and t < hi:
-                # the run of pixels from x whose samples all hold record t
-                while xe < w:
-                    uniform = True
-                    for q in range(ns):
-                        if id_buf[y, xe, q] != t:
-                            uniform = False
-                            break
-                    if not uniform:
-                        break
-                    xe += 1
-            if xe > x:
-                r = t - lo
-                n = xe - x
-                last = r
-                m = rec_map[r]
-                fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
-                if fast and n >= SPAN_RUN:
-                    _span_colors(kind, params, ie, m, cache, x, n, y + cya, cxa, rgb, ok, dd, lit, sp, bs)
-                elif fast:
-                    for k in range(n):
-                        ok[k], rgb[k, 0], rgb[k, 1], rgb[k, 2] = _cached_color(kind, params, ie, m, cache,
-                                                                               x + k + cxa, y + cya)
-                else:
-                    ok[:n] = False
-                for k in range(n):
-                    cr, cg, cb = rgb[k, 0], rgb[k, 1], rgb[k, 2]
-                    if not ok[k]:
-                        cr, cg, cb = _full_color(r, x + k + cxa, y + cya, kind, params, ie, rec_face, rec_map,
-                                                 rec_xy, faces, vscr, side_clip, side_map, hw, hh, normals,
-                                                 positions, bary, dep, fc, dummy)
-                    p = y * w + x + k
-                    out_pixels[p, 0] += cr
-                    out_pixels[p, 1] += cg
-                    out_pixels[p, 2] += cb
-                x = xe
-                continue
-            # a pixel with several records (or none of this draw call's): per record, at its centroid
-            p = y * w + x
-            for s in range(ns):
-                t = id_buf[y, x, s]
-                if t < lo or t >= hi or not _first_occurrence(id_buf, y, x, s, t):
-                    continue
-                cnt, sx, sy = _record_samples(id_buf, y, x, s, t, sfx, sfy)
-                r = t - lo
-                if r != last:
-                    last = r
-                    fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
-                    m = rec_map[r]
-                px = x + sx / cnt
-                py = y + sy / cnt
-                ok1 = False
-                cr = cg = cb = 0.0
-                if fast:
-                    ok1, cr, cg, cb = _cached_color(kind, params, ie, m, cache, px, py)
-                if not ok1:
-                    cr, cg, cb = _full_color(r, px, py, kind, params, ie, rec_face, rec_map, rec_xy, faces, vscr,
-                                             side_clip, side_map, hw, hh, normals, positions, bary, dep, fc, dummy)
-                if per_sample:
-                    for q in range(s, ns):
-                        if id_buf[y, x, q] == t:
-                            out_samples[y, x, q, 0] = cr
-                            out_samples[y, x, q, 1] = cg
-                            out_samples[y, x, q, 2] = cb
-                else:
-                    wt = cnt / ns
-                    out_pixels[p, 0] += wt * cr
-                    out_pixels[p, 1] += wt * cg
-                    out_pixels[p, 2] += wt * cb
-            x += 1
+        _msaa_row(np.int64(y), id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, rec_map, rec_xy, faces,
+                  vscr, side_clip, side_map, hw, hh, kind, params, ie, normals, positions, per_sample, out_pixels,
+                  out_samples, depth_out, want_depth)
