@@ -35,7 +35,8 @@ class Framebuffer:
         nothing is drawn. With several samples: the face of the sample with
         the minimum depth (ties: the lowest sample index), i.e. the sample
         ``depth`` reports; -1 only where no sample is covered. For a single
-        draw call it is derived from the visibility buffer on first access.
+        draw call shaded by a :class:`~cgkit.raster.programs.FragmentProgram`
+        it is derived from the visibility buffer on first access.
     draw_id : ndarray, shape (H, W), int32
         Index of the draw call of ``triangle_id`` (-1 where nothing is drawn).
         For a single draw call it is derived from ``triangle_id`` on first
