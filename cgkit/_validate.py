@@ -12,7 +12,26 @@ from typing import Iterable
 
 import numpy as np
 
-from ._validate_kernels import all_finite, int_range
+#: Arrays from this size on are checked by the single-pass kernels of :mod:`cgkit._validate_kernels`.
+KERNEL_MIN_SIZE = 1 << 16
+
+
+def _all_finite(a: np.ndarray) -> bool:
+    """True if the float array ``a`` holds no NaN or infinity."""
+    if a.size >= KERNEL_MIN_SIZE and a.dtype == np.float64 and a.flags.c_contiguous:
+        from ._validate_kernels import all_finite_kernel  # numba only when an array is large
+        return bool(all_finite_kernel(a.reshape(-1).view(np.uint64)))
+    return bool(np.isfinite(a).all())
+
+
+def _int_range(a: np.ndarray) -> tuple[int, int]:
+    """``(min, max)`` of a non-empty integer array."""
+    if a.size >= KERNEL_MIN_SIZE and a.dtype == np.int64 and a.flags.c_contiguous:
+        from ._validate_kernels import index_range_kernel
+        out = np.empty(2, np.int64)
+        index_range_kernel(a.reshape(-1), out)
+        return int(out[0]), int(out[1])
+    return int(a.min()), int(a.max())
 
 __all__ = [
     "as_points",
@@ -42,7 +61,7 @@ def check_finite(name: str, array) -> None:
         Floating-point array to check.
     """
     a = np.asarray(array)
-    if a.dtype.kind in "fc" and a.size and not all_finite(a):
+    if a.dtype.kind in "fc" and a.size and not _all_finite(a):
         bad = np.argwhere(~np.isfinite(a))
         raise ValueError(
             f"`{name}` must be finite; got {len(bad)} non-finite value(s), first at index "
@@ -142,7 +161,7 @@ def as_faces(name: str, value, n_vertices: int | None = None, *, corners: int = 
         raise TypeError(f"`{name}` must hold integer indices; got dtype {a.dtype}")
     a = np.ascontiguousarray(a, dtype=np.int64)
     if a.size:
-        lo, hi = int_range(a)
+        lo, hi = _int_range(a)
         if lo < 0:
             raise ValueError(f"`{name}` holds a negative index ({lo})")
         if n_vertices is not None and hi >= n_vertices:

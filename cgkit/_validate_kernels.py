@@ -1,7 +1,10 @@
-"""Single-pass numba helpers of :mod:`cgkit._validate` for large arrays.
+"""Single-pass numba kernels for validating large arrays.
 
 ``np.isfinite(a).all()`` builds a boolean temporary and reads it again, and an
 index range takes a ``min`` and a ``max`` pass; these do each in one pass.
+:mod:`cgkit._validate` imports them lazily (only for large arrays), so that
+importing the validators does not import numba; :mod:`cgkit.mesh._checks`
+uses them directly.
 """
 
 from __future__ import annotations
@@ -10,42 +13,30 @@ import numpy as np
 
 from ._numba import jit
 
-#: Arrays smaller than this stay on the numpy path (no compile on first use for small inputs).
-MIN_SIZE = 1 << 16
+_EXPONENT = np.uint64(0x7FF0000000000000)
 
 
 @jit
-def count_nonfinite(flat):
-    """Number of NaN or infinite values of a 1-D float64 array (``x - x`` is 0 only when finite)."""
+def all_finite_kernel(bits):
+    """True when no float64 (given as its uint64 bit patterns) is NaN or infinite.
+
+    A float64 is NaN or infinite exactly when its exponent bits are all ones;
+    the branch-free integer test vectorizes (an early-exit loop would not).
+    """
     bad = 0
-    for i in range(flat.shape[0]):
-        x = flat[i]
-        bad += (x - x) != 0.0
-    return bad
+    for i in range(bits.shape[0]):
+        bad |= (bits[i] & _EXPONENT) == _EXPONENT
+    return bad == 0
 
 
 @jit
-def index_range(flat):
-    """``(min, max)`` of a non-empty 1-D int64 array."""
-    lo = flat[0]
-    hi = flat[0]
-    for i in range(flat.shape[0]):
-        v = flat[i]
-        lo = min(lo, v)
-        hi = max(hi, v)
-    return lo, hi
-
-
-def all_finite(a: np.ndarray) -> bool:
-    """True if the float array ``a`` holds no NaN or infinity."""
-    if a.size >= MIN_SIZE and a.dtype == np.float64 and a.flags.c_contiguous:
-        return count_nonfinite(a.reshape(-1)) == 0
-    return bool(np.isfinite(a).all())
-
-
-def int_range(a: np.ndarray) -> tuple[int, int]:
-    """``(min, max)`` of a non-empty integer array."""
-    if a.size >= MIN_SIZE and a.dtype == np.int64 and a.flags.c_contiguous:
-        lo, hi = index_range(a.reshape(-1))
-        return int(lo), int(hi)
-    return int(a.min()), int(a.max())
+def index_range_kernel(indices, out):
+    """out[0], out[1] = min, max of a non-empty 1-D integer array, in one pass."""
+    lo = indices[0]
+    hi = indices[0]
+    for i in range(indices.shape[0]):
+        x = indices[i]
+        lo = min(lo, x)
+        hi = max(hi, x)
+    out[0] = lo
+    out[1] = hi

@@ -51,7 +51,7 @@ def test_scalar_int_choice_image_matrix():
 
 
 def test_single_pass_helpers_match_numpy_on_large_arrays():
-    from cgkit._validate_kernels import MIN_SIZE, all_finite, int_range
+    from cgkit._validate import KERNEL_MIN_SIZE as MIN_SIZE, _all_finite as all_finite, _int_range as int_range
     rng = np.random.default_rng(5)
     a = rng.normal(size=(MIN_SIZE + 7, 3)) * 1e300
     a[5, 0] = 5e-324  # subnormal

@@ -1,10 +1,9 @@
 """Fast paths for validating large (vertices, faces) arrays.
 
-``cgkit._validate`` checks finiteness with a temporary boolean array and the
-index range with separate ``min`` and ``max`` passes; on a 2M-face mesh those
-passes move about as much memory as computing the vertex normals. Here the
-common well-formed case (float64 vertices, C-contiguous int64 faces) is
-checked by two single-pass numba kernels; anything else, and any failure,
+On a 2M-face mesh the validation passes move about as much memory as computing
+the vertex normals. Here the common well-formed case (float64 vertices,
+C-contiguous int64 faces) is checked by the single-pass kernels of
+:mod:`cgkit._validate_kernels` at any size; anything else, and any failure,
 goes through the package validators, which raise their usual messages.
 ``mesh_arrays_deferred`` goes further for kernels that read every vertex and
 index anyway: it leaves both checks to the kernel, which reports a failure,
@@ -15,37 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._numba import jit
 from .._validate import as_faces, as_points, check_finite
-
-
-_EXPONENT = np.uint64(0x7FF0000000000000)
-
-
-@jit
-def all_finite_kernel(bits):
-    """True when no float64 (given as its uint64 bit patterns) is NaN or infinite.
-
-    A float64 is NaN or infinite exactly when its exponent bits are all ones;
-    the branch-free integer test vectorizes (an early-exit loop would not).
-    """
-    bad = 0
-    for i in range(bits.shape[0]):
-        bad |= (bits[i] & _EXPONENT) == _EXPONENT
-    return bad == 0
-
-
-@jit
-def index_range_kernel(indices, out):
-    """out[0], out[1] = min, max of a non-empty 1-D integer array, in one pass."""
-    lo = indices[0]
-    hi = indices[0]
-    for i in range(indices.shape[0]):
-        x = indices[i]
-        lo = min(lo, x)
-        hi = max(hi, x)
-    out[0] = lo
-    out[1] = hi
+from .._validate_kernels import all_finite_kernel, index_range_kernel
 
 
 def _plain_faces(faces) -> bool:
