@@ -161,6 +161,19 @@ def _load_record(t, kind, rec_face, rec_map, faces, vscr, normals, positions, ca
 
 
 @jit(inline="always")
+def _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, ia, px, py):
+    """Screen barycentrics ``l`` of (px, py) and their perspective weights ``q = l / w``
+    (``w`` holds 1/w), with :func:`._fragment_kernels._fragment`'s expressions."""
+    l0 = ((x2 - x1) * (py - y1) - (y2 - y1) * (px - x1)) * ia
+    l1 = ((x0 - x2) * (py - y2) - (y0 - y2) * (px - x2)) * ia
+    l2 = 1.0 - l0 - l1
+    q0 = l0 * w0
+    q1 = l1 * w1
+    q2 = l2 * w2
+    return l0, l1, l2, q0, q1, q2, q0 + q1 + q2
+
+
+@jit(inline="always")
 def _cached_color(kind, params, ie, m, cache, px, py):
     """``(ok, r, g, b)`` of the cached record's fragment at (px, py): the first attempt of
     :func:`._fragment_kernels._fragment`, evaluated with the same expressions; ``ok``
@@ -168,14 +181,7 @@ def _cached_color(kind, params, ie, m, cache, px, py):
     x0, y0, d0, w0 = cache[0], cache[1], cache[2], cache[3]
     x1, y1, d1, w1 = cache[4], cache[5], cache[6], cache[7]
     x2, y2, d2, w2 = cache[8], cache[9], cache[10], cache[11]
-    ia = cache[12]
-    l0 = ((x2 - x1) * (py - y1) - (y2 - y1) * (px - x1)) * ia
-    l1 = ((x0 - x2) * (py - y2) - (y0 - y2) * (px - x2)) * ia
-    l2 = 1.0 - l0 - l1
-    q0 = l0 * w0
-    q1 = l1 * w1
-    q2 = l2 * w2
-    qs = q0 + q1 + q2
+    l0, l1, l2, q0, q1, q2, qs = _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, cache[12], px, py)
     if not (qs > 0.0 and np.isfinite(qs)):
         return False, 0.0, 0.0, 0.0
     iq = 1.0 / qs
@@ -232,11 +238,7 @@ def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, rgb, ok, dd, lit, sp
     two_sided = params[P_TWO_SIDED] != 0.0
     if kind == DEPTH:
         for k in range(n):
-            px = xs + k + cx
-            l0 = ((x2 - x1) * (py - y1) - (y2 - y1) * (px - x1)) * ia
-            l1 = ((x0 - x2) * (py - y2) - (y0 - y2) * (px - x2)) * ia
-            l2 = 1.0 - l0 - l1
-            qs = l0 * w0 + l1 * w1 + l2 * w2
+            l0, l1, l2, _, _, _, qs = _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, ia, xs + k + cx, py)
             ok[k] = qs > 0.0 and qs < np.inf
             depth = l0 * d0 + l1 * d1 + l2 * d2
             rgb[k, 0] = depth
@@ -244,14 +246,7 @@ def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, rgb, ok, dd, lit, sp
             rgb[k, 2] = depth
         return
     for k in range(n):
-        px = xs + k + cx
-        l0 = ((x2 - x1) * (py - y1) - (y2 - y1) * (px - x1)) * ia
-        l1 = ((x0 - x2) * (py - y2) - (y0 - y2) * (px - x2)) * ia
-        l2 = 1.0 - l0 - l1
-        q0 = l0 * w0
-        q1 = l1 * w1
-        q2 = l2 * w2
-        qs = q0 + q1 + q2
+        _, _, _, q0, q1, q2, qs = _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, ia, xs + k + cx, py)
         ok[k] = qs > 0.0 and qs < np.inf
         iq = 1.0 / qs
         b0 = q0 * iq

@@ -98,6 +98,14 @@ SPAN_MIN_MULTI = 16  # several samples: a span per sample and row
 
 
 @jit(inline="always")
+def _row_edges(a0, b0, c0, a1, b1, c1, a2, b2, c2, px, py):
+    """The three edge values at pixel (px, py)'s corner (1/256-pixel fixed point)."""
+    xf = px << SUBPIXEL_BITS
+    yf = py << SUBPIXEL_BITS
+    return a0 * xf + b0 * yf + c0, a1 * xf + b1 * yf + c1, a2 * xf + b2 * yf + c2
+
+
+@jit(inline="always")
 def _span(r, step, k0, k1):
     """Intersect ``[k0, k1]`` with the integers k where the edge value ``r + k step >= 0``.
 
@@ -232,14 +240,10 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                 tid = np.int32(t + id_base)
                 if mode == 0 and px1 - px0 >= span_min:
                     # the covered span of each row (per sample) follows exactly from the three edge
-                    # functions (integer division); its samples need only the depth test
+                    # functions (_span); its samples need only the depth test
                     n = px1 - px0 + 1
                     for py in range(py0, py1 + 1):
-                        yf = py << SUBPIXEL_BITS
-                        xf = px0 << SUBPIXEL_BITS
-                        r0 = a0 * xf + b0_ * yf + c0
-                        r1 = a1 * xf + b1_ * yf + c1
-                        r2 = a2 * xf + b2_ * yf + c2
+                        r0, r1, r2 = _row_edges(a0, b0_, c0, a1, b1_, c1, a2, b2_, c2, px0, py)
                         row = (py - ty0) * tw - tx0 + px0
                         for s in range(ns):
                             k0, k1 = _span(r0 + e0s[s], step0, 0, n - 1)
@@ -258,11 +262,8 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                     # one sample per pixel, narrow triangle: the edge test with the sample offset folded in
                     cx = sfx[0]
                     for py in range(py0, py1 + 1):
-                        yf = py << SUBPIXEL_BITS
-                        xf = px0 << SUBPIXEL_BITS
-                        r0 = a0 * xf + b0_ * yf + c0 + e0s[0]
-                        r1 = a1 * xf + b1_ * yf + c1 + e1s[0]
-                        r2 = a2 * xf + b2_ * yf + c2 + e2s[0]
+                        r0, r1, r2 = _row_edges(a0, b0_, c0 + e0s[0], a1, b1_, c1 + e1s[0], a2, b2_, c2 + e2s[0],
+                                                px0, py)
                         row = (py - ty0) * tw - tx0
                         dy = pb * (py + sfy[0])
                         for px in range(px0, px1 + 1):
@@ -276,11 +277,7 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                             r2 += step2
                     continue
                 for py in range(py0, py1 + 1):
-                    yf = py << SUBPIXEL_BITS
-                    xf = px0 << SUBPIXEL_BITS
-                    r0 = a0 * xf + b0_ * yf + c0
-                    r1 = a1 * xf + b1_ * yf + c1
-                    r2 = a2 * xf + b2_ * yf + c2
+                    r0, r1, r2 = _row_edges(a0, b0_, c0, a1, b1_, c1, a2, b2_, c2, px0, py)
                     row = (py - ty0) * tw - tx0
                     for px in range(px0, px1 + 1):
                         for s in range(ns):

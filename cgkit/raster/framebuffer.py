@@ -123,6 +123,8 @@ class Framebuffer:
     @property
     def coverage(self) -> np.ndarray:
         """(H, W) float64: fraction of each pixel's samples covered by any triangle."""
+        if self._records is not None:  # coverage needs the record ids only, not their faces
+            return (self._records >= 0).mean(axis=2)
         if self.sample_triangle_id is None:
             return (self.triangle_id >= 0).astype(np.float64)
         return (self.sample_triangle_id >= 0).mean(axis=2)
