@@ -13,7 +13,8 @@ import numpy as np
 
 from ._numba import jit
 
-_EXPONENT = np.uint64(0x7FF0000000000000)
+#: The float64 exponent bits: all set exactly for NaN and infinity.
+EXPONENT_MASK = np.uint64(0x7FF0000000000000)
 
 
 @jit
@@ -25,7 +26,7 @@ def all_finite_kernel(bits):
     """
     bad = 0
     for i in range(bits.shape[0]):
-        bad |= (bits[i] & _EXPONENT) == _EXPONENT
+        bad |= (bits[i] & EXPONENT_MASK) == EXPONENT_MASK
     return bad == 0
 
 

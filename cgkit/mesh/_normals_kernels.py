@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from .._numba import jit, num_threads, pjit, prange
+from .._validate_kernels import EXPONENT_MASK
 
 # Weighting codes shared with normals.py.
 UNIFORM = 0
@@ -260,9 +261,6 @@ def _scatter_faces(vertices, faces, weighting, out, lo, hi):
     return _scatter_angle(vertices, faces, out, lo, hi)
 
 
-_EXPONENT = np.uint64(0x7FF0000000000000)
-
-
 @jit
 def _normalize_rows(out, valid, vertices):
     """Normalize the rows of ``out`` in place; ``valid`` False (row kept) where zero or NaN.
@@ -301,7 +299,7 @@ def _normalize_rows(out, valid, vertices):
     for v in range(valid.shape[0]):
         if not valid[v]:
             for j in range(3 * v, 3 * v + 3):
-                if (bits[j] & _EXPONENT) == _EXPONENT:
+                if (bits[j] & EXPONENT_MASK) == EXPONENT_MASK:
                     return False
     return True
 

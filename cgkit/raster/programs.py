@@ -56,11 +56,6 @@ class FragmentProgram:
     def __repr__(self):
         return f"FragmentProgram({_NAMES[self.kind]!r})"
 
-    @property
-    def n_vertices(self):
-        """Rows of the per-vertex arrays (None for a program without any)."""
-        return None if self.kind == K.DEPTH else int(self.normals.shape[0])
-
     def check_draw(self, n_vertices, where="fragment"):
         """Raise ValueError unless the per-vertex arrays fit a draw call of ``n_vertices`` vertices."""
         if self.kind != K.DEPTH and self.normals.shape[0] != n_vertices:
