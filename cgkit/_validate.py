@@ -18,9 +18,12 @@ KERNEL_MIN_SIZE = 1 << 16
 
 def _all_finite(a: np.ndarray) -> bool:
     """True if the float array ``a`` holds no NaN or infinity."""
-    if a.size >= KERNEL_MIN_SIZE and a.dtype == np.float64 and a.flags.c_contiguous:
-        from ._validate_kernels import all_finite_kernel  # numba only when an array is large
-        return bool(all_finite_kernel(a.reshape(-1).view(np.uint64)))
+    if a.size >= KERNEL_MIN_SIZE and a.dtype in (np.float64, np.float32) and a.flags.c_contiguous:
+        from ._validate_kernels import EXPONENT_MASK32, all_finite_kernel  # numba only for large arrays
+        flat = a.reshape(-1)
+        if a.dtype == np.float64:
+            return bool(all_finite_kernel(flat.view(np.uint64)))
+        return bool(all_finite_kernel(flat.view(np.uint32), EXPONENT_MASK32))
     return bool(np.isfinite(a).all())
 
 

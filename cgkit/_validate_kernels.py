@@ -17,16 +17,21 @@ from ._numba import jit
 EXPONENT_MASK = np.uint64(0x7FF0000000000000)
 
 
-@jit
-def all_finite_kernel(bits):
-    """True when no float64 (given as its uint64 bit patterns) is NaN or infinite.
+#: The same for float32 (its uint32 bit patterns).
+EXPONENT_MASK32 = np.uint32(0x7F800000)
 
-    A float64 is NaN or infinite exactly when its exponent bits are all ones;
+
+@jit
+def all_finite_kernel(bits, mask=EXPONENT_MASK):
+    """True when no float (given as its bit patterns: uint64 for float64, uint32 with
+    ``mask=EXPONENT_MASK32`` for float32) is NaN or infinite.
+
+    A float is NaN or infinite exactly when its exponent bits are all ones;
     the branch-free integer test vectorizes (an early-exit loop would not).
     """
     bad = 0
     for i in range(bits.shape[0]):
-        bad |= (bits[i] & EXPONENT_MASK) == EXPONENT_MASK
+        bad |= (bits[i] & mask) == mask
     return bad == 0
 
 

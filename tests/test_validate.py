@@ -70,3 +70,15 @@ def test_single_pass_helpers_match_numpy_on_large_arrays():
     assert int_range(f) == (-2, int(f.max()))
     with pytest.raises(ValueError, match="negative index"):
         as_faces("f", f)
+
+
+def test_single_pass_finiteness_covers_float32():
+    from cgkit._validate import KERNEL_MIN_SIZE, _all_finite
+    a = np.full(KERNEL_MIN_SIZE + 3, np.finfo(np.float32).max, np.float32)
+    assert _all_finite(a)
+    for bad in (np.nan, np.inf, -np.inf):
+        b = a.copy()
+        b[-2] = bad
+        assert not _all_finite(b)
+        with pytest.raises(ValueError, match=r"`b` must be finite; got 1 .*index \(65537,\)"):
+            check_finite("b", b)

@@ -12,7 +12,6 @@ import numpy as np
 
 from .._validate import as_points, as_scalar, as_vector, check_choice, check_finite
 from . import _codegen
-from ._eval_kernels import nonfinite_count_kernel
 from .sdf import _Node
 
 __all__ = ["evaluate", "evaluate_grid", "gradient", "normals", "grid_points"]
@@ -62,8 +61,7 @@ def evaluate(sdf, points, *, method: str = "fused", dtype=None, chunk_size: int 
     if p.shape[0] == 0:
         return out
     if method == "numpy" or sdf.dim != 3 or not sdf.is_fusable:
-        if nonfinite_count_kernel(p.reshape(-1)):
-            check_finite("points", p)  # raises, naming the first bad entry
+        check_finite("points", p)  # one pass for large arrays; names the first bad entry
         for s in range(0, p.shape[0], chunk):
             out[s:s + chunk] = sdf._np(np.asarray(p[s:s + chunk], dtype=np.float64))
         return out
