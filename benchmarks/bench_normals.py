@@ -59,8 +59,8 @@ def main(argv=None) -> Table:
          "max_diff_vs_libigl", "target"],
         notes=("Median of interleaved rounds (± half the relative spread). Torus grid with jittered radius. "
                f"Target: ratio_vs_libigl <= {TARGET_RATIO} at ~2M faces; equal to libigl to 1e-12. "
-               "trimesh computes angle weighting only. cgkit's uniform and area kernels are serial, its angle "
-               "kernel splits the faces over numba's threads at 2M faces; libigl uses its own threads in parts "
+               "trimesh computes angle weighting only. cgkit's kernels are serial at 100k faces and split the "
+               "faces over numba's threads at 2M faces; libigl uses its own threads in parts "
                "(per-face normals)."),
     )
     for rows, cols in sizes:

@@ -127,6 +127,7 @@ def corner_angles_kernel(vertices, faces, angles):
         angles[f, 2] = a2
 
 
+_0 = np.uint64(0)
 _1 = np.uint64(1)
 _2 = np.uint64(2)
 _3 = np.uint64(3)
@@ -176,26 +177,53 @@ def _add_row(of, a, x, y, z):
 # separate min/max pass over the faces (4-5 ms at 2M faces).
 
 @jit
+def _unit_face(vf, ff, n, f):
+    """Offsets, cross product and ``1 / |c|`` of face ``f`` (0 when degenerate); ``ok`` False on a bad index.
+
+    Nothing is read through an out-of-range index: the offsets are then 0.
+    """
+    j = _3 * f
+    i0, i1, i2 = np.uint64(ff[j]), np.uint64(ff[j + _1]), np.uint64(ff[j + _2])
+    if i0 >= n or i1 >= n or i2 >= n:
+        return False, _0, _0, _0, 0.0, 0.0, 0.0, 0.0
+    a0, a1, a2 = _3 * i0, _3 * i1, _3 * i2
+    _, _, _, _, _, _, cx, cy, cz, r2, degenerate = _face_frame(vf, a0, a1, a2)
+    return True, a0, a1, a2, cx, cy, cz, 0.0 if degenerate else 1.0 / math.sqrt(r2)
+
+
+@jit
 def _scatter_uniform(vertices, faces, out, lo, hi):
-    """Add the unit normal of each face ``lo:hi`` to its three vertex rows; False on a bad index."""
+    """Add the unit normal of each face ``lo:hi`` to its three vertex rows; False on a bad index.
+
+    Software-pipelined by one face: the square root and division of face
+    ``f + 1`` are issued before face ``f``'s rows are added, so their latency
+    (about 35 cycles) overlaps the scatter instead of stalling it (scatter
+    18.6 -> 17.4 ms at 2M faces; two faces ahead was no faster). ``s == 0``
+    marks a degenerate face, which contributes nothing; a non-finite ``|c|^2``
+    gives ``s`` NaN and is added, as the finiteness check in
+    :func:`_normalize_rows` requires.
+    """
     n = np.uint64(vertices.shape[0])
     vf, ff, of = vertices.reshape(-1), faces.reshape(-1), out.reshape(-1)
-    for f in range(np.uint64(lo), np.uint64(hi)):
-        j = _3 * f
-        i0, i1, i2 = np.uint64(ff[j]), np.uint64(ff[j + _1]), np.uint64(ff[j + _2])
-        if i0 >= n or i1 >= n or i2 >= n:
+    lo, hi = np.uint64(lo), np.uint64(hi)
+    if lo >= hi:
+        return True
+    ok, a0, a1, a2, cx, cy, cz, s = _unit_face(vf, ff, n, lo)
+    if not ok:
+        return False
+    for f in range(lo + _1, hi):
+        ok, b0, b1, b2, dx, dy, dz, t = _unit_face(vf, ff, n, f)
+        if not ok:
             return False
-        a0, a1, a2 = _3 * i0, _3 * i1, _3 * i2
-        _, _, _, _, _, _, cx, cy, cz, r2, degenerate = _face_frame(vf, a0, a1, a2)
-        if degenerate:
-            continue  # no normal, contributes nothing
-        s = 1.0 / math.sqrt(r2)
-        cx *= s
-        cy *= s
-        cz *= s
-        _add_row(of, a0, cx, cy, cz)
-        _add_row(of, a1, cx, cy, cz)
-        _add_row(of, a2, cx, cy, cz)
+        if s != 0.0:
+            _add_row(of, a0, cx * s, cy * s, cz * s)
+            _add_row(of, a1, cx * s, cy * s, cz * s)
+            _add_row(of, a2, cx * s, cy * s, cz * s)
+        a0, a1, a2, cx, cy, cz, s = b0, b1, b2, dx, dy, dz, t
+    if s != 0.0:
+        _add_row(of, a0, cx * s, cy * s, cz * s)
+        _add_row(of, a1, cx * s, cy * s, cz * s)
+        _add_row(of, a2, cx * s, cy * s, cz * s)
     return True
 
 
@@ -295,6 +323,12 @@ def _normalize_rows(out, valid, vertices):
         n_invalid += not ok
     if n_invalid == 0:
         return True
+    return _invalid_rows_finite(valid, vertices)
+
+
+@jit
+def _invalid_rows_finite(valid, vertices):
+    """True when every vertex whose row is not valid has finite coordinates."""
     bits = vertices.reshape(-1).view(np.uint64)
     for v in range(valid.shape[0]):
         if not valid[v]:
@@ -314,10 +348,8 @@ def vertex_normals_kernel(vertices, faces, weighting, out, valid):
     coordinate finite; otherwise ``out`` and ``valid`` are unspecified and the
     caller reports the error (this kernel never raises; see
     :func:`_normalize_rows` for how finiteness is known without a pass of its
-    own). A parallel version (threads owning vertex ranges, or face chunks
-    with one accumulator each) was slower for uniform and area weighting on
-    the 2-core shared benchmark machine, where a parallel region waits for its
-    slowest, preempted thread.
+    own). Large meshes use :func:`vertex_normals_parallel_kernel` when numba
+    has more than one thread (see ``normals.PARALLEL_MIN_FACES``).
     """
     if not _scatter_faces(vertices, faces, weighting, out, 0, faces.shape[0]):
         return False
@@ -347,9 +379,22 @@ def vertex_normals_parallel_kernel(vertices, faces, weighting, out, partial, val
             in_range[c] = _scatter_faces(vertices, faces, weighting, partial[c - 1], lo, hi)
     if not in_range.all():
         return False
+    # Sum the chunk rows and normalize in one parallel pass over the vertices
+    # (the same additions and divisions as the serial path, in chunk order).
+    n_invalid = 0
     for v in prange(out.shape[0]):
+        sx, sy, sz = out[v, 0], out[v, 1], out[v, 2]
         for k in range(partial.shape[0]):
-            out[v, 0] += partial[k, v, 0]
-            out[v, 1] += partial[k, v, 1]
-            out[v, 2] += partial[k, v, 2]
-    return _normalize_rows(out, valid, vertices)
+            sx += partial[k, v, 0]
+            sy += partial[k, v, 1]
+            sz += partial[k, v, 2]
+        r = math.sqrt(sx * sx + sy * sy + sz * sz)
+        ok = r > 0.0
+        out[v, 0] = sx / r if ok else sx
+        out[v, 1] = sy / r if ok else sy
+        out[v, 2] = sz / r if ok else sz
+        valid[v] = ok
+        n_invalid += not ok
+    if n_invalid == 0:
+        return True
+    return _invalid_rows_finite(valid, vertices)

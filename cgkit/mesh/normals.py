@@ -34,11 +34,14 @@ DEGENERATE_SINE = _k.DEGENERATE_SINE
 WEIGHTINGS = ("uniform", "area", "angle")
 _CODES = {"uniform": _k.UNIFORM, "area": _k.AREA, "angle": _k.ANGLE}
 
-#: Angle-weighted vertex normals of meshes with at least this many faces are
-#: scattered in parallel (one face chunk per numba thread). Measured on 2 cores
-#: at 2M faces: angle weighting is compute-bound and gains (0.21x -> 0.15-0.17x
-#: libigl's time); uniform and area weighting are bound by memory traffic and
-#: lose to the extra accumulator and reduction pass, so they stay serial.
+#: Vertex normals of meshes with at least this many faces are scattered in
+#: parallel (one face chunk per numba thread, each with its own accumulator).
+#: Measured on the 2-core machine at 2M faces, quiet: uniform 21.7 -> 14.6 ms,
+#: area 18.2 -> 12.8 ms, angle 0.21x -> 0.12x libigl's time. With one other
+#: busy process on the machine the parallel region waits for its preempted
+#: thread and uniform takes 26-37 ms against 22 ms serial: on a loaded machine
+#: use one numba thread (``numba.set_num_threads(1)``), which selects the
+#: serial kernel.
 PARALLEL_MIN_FACES = 200_000
 
 
@@ -193,28 +196,31 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
     evaluated by an inlined rational approximation accurate to 5e-16
     (absolute), the third angle of a face as pi minus the other two.
     The scatter is one serial pass of a numba kernel over the faces (each
-    vertex sums its faces in face order); for angle weighting on meshes of at
-    least ``PARALLEL_MIN_FACES`` faces the faces are split into one chunk per
-    thread, each scattering into its own (N, 3) accumulator, summed per vertex
-    in chunk order. Both are reproducible bit for bit for a given thread
-    count; no per-face arrays are stored. The kernel checks each face index as
-    it reads it, and a non-finite vertex always ends with an invalid row, so
-    only those vertices are checked for finiteness: well-formed input
-    (float64 vertices, C-contiguous int64 faces) is read once, while bad input
-    raises the validators' usual errors.
+    vertex sums its faces in face order); on meshes of at least
+    ``PARALLEL_MIN_FACES`` faces, with more than one numba thread, the faces
+    are split into one chunk per thread, each scattering into its own (N, 3)
+    accumulator, summed per vertex in chunk order. Both are reproducible bit
+    for bit for a given thread count; no per-face arrays are stored. The
+    kernel checks each face index as it reads it, and a non-finite vertex
+    always ends with an invalid row, so only those vertices are checked for
+    finiteness: well-formed input (float64 vertices, C-contiguous int64
+    faces) is read once, while bad input raises the validators' usual errors.
 
     Measured for uniform weighting on the benchmark's 2M-face torus grid
-    (2 shared cores, load about 2, medians of interleaved rounds): 38.8 ms
-    before these choices, 24.4 ms after, libigl 86 ms in the same run (0.45x
-    -> 0.28x). The gains: no separate index-range and finiteness passes
-    (about 6 ms), one loop per weighting over flat arrays instead of a
-    branch on the weighting inside one loop (scatter 28 -> 20 ms, same sums
-    bit for bit), a vectorized normalization (5.7 -> 3 ms). Tried and not
+    (medians of interleaved rounds against libigl): 38.8 ms at first, 24.4 ms
+    serial (2 shared cores, load about 2; libigl 86 ms), 19.5 ms with two
+    threads on the quiet machine (libigl 86 ms, 0.23x). The gains: no
+    separate index-range and finiteness passes (about 6 ms), one loop per
+    weighting over flat arrays instead of a branch on the weighting inside
+    one loop (scatter 28 -> 20 ms, same sums bit for bit), a vectorized
+    normalization (5.7 -> 3 ms), the uniform scatter pipelined one face ahead
+    (18.6 -> 17.4 ms), and the two-thread split (see
+    ``PARALLEL_MIN_FACES`` for its cost on a loaded machine). Tried and not
     kept: vectorizing the cross products and ``1 / |c|`` over blocks of faces
-    (no faster: gathering the vertices and scatter-adding the rows dominate),
-    two threads owning vertex ranges (30 ms against 23 ms serial under that
-    load), per-thread accumulators (slower, as before), a float32 reciprocal
-    square root refined by a Newton step (27 ms against 23 ms).
+    (no faster: gathering the vertices and scatter-adding the rows dominate;
+    measured again, 21.2 against 18.6 ms), two threads owning vertex ranges
+    (30 ms against 23 ms serial under load), a float32 reciprocal square root
+    refined by a Newton step (27 ms against 23 ms).
 
     Examples
     --------
@@ -234,7 +240,7 @@ def vertex_normals(vertices, faces, *, weighting: str = "angle"):
         mesh_arrays(v, f)  # no kernel runs: check here
         return out, valid
     threads = _k.num_threads()
-    if code == _k.ANGLE and threads > 1 and f.shape[0] >= PARALLEL_MIN_FACES:
+    if threads > 1 and f.shape[0] >= PARALLEL_MIN_FACES:
         partial = np.zeros((threads - 1, n, 3))
         ok = _k.vertex_normals_parallel_kernel(v, f, code, out, partial, valid)
     else:

@@ -143,6 +143,35 @@ def test_zero_area_faces_contribute_nothing():
     assert np.all(face_areas(extra_v, f2)[-3:] == 0.0)
 
 
+@pytest.mark.parametrize("where", ["first", "second", "last", "only", "every_other"])
+def test_degenerate_faces_anywhere_in_the_pipelined_scatter(where):
+    # The uniform scatter works one face ahead: a degenerate face at either end
+    # of the loop, alone, or alternating with good ones must still add nothing.
+    v, f = icosphere(1)
+    n0 = len(v)
+    v2 = np.vstack([v, v[0], v[0] + (v[1] - v[0]) * 0.5])
+    bad = np.array([[0, 1, n0 + 1], [2, 2, 3], [0, n0, 5]])
+    if where == "first":
+        f2, good = np.vstack([bad[:1], f]), f
+    elif where == "second":
+        f2, good = np.vstack([f[:1], bad[1:2], f[1:]]), f
+    elif where == "last":
+        f2, good = np.vstack([f, bad[2:]]), f
+    elif where == "only":
+        f2, good = bad[:1], f[:0]
+    else:
+        f2 = np.empty((2 * len(f), 3), np.int64)
+        f2[0::2], f2[1::2] = bad[np.arange(len(f)) % 3], f
+        good = f
+    got, valid = vertex_normals(v2, f2, weighting="uniform")
+    expect = np.zeros_like(v2)
+    if len(good):
+        ref = _numpy_vertex_normals(v2, good, "uniform")
+        expect[np.unique(good)] = ref[np.unique(good)]
+    np.testing.assert_allclose(got, expect, atol=1e-15)
+    np.testing.assert_array_equal(valid, np.isin(np.arange(len(v2)), good))
+
+
 def test_numerically_degenerate_face_has_no_normal():
     # |e1 x e2| / (|e1| |e2|) ~ 5e-18: below the cross product's rounding error
     v = np.array([[0, 0, 0], [1, 0, 0], [2, 1e-17, 0], [0, 1, 0]], float)
