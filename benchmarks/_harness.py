@@ -21,6 +21,7 @@ Pieces:
 from __future__ import annotations
 
 import dataclasses
+import ctypes
 import importlib
 import json
 import multiprocessing as mp
@@ -228,6 +229,11 @@ def _memory_child(conn, extra_path, setup, run, kwargs):
         data = load(setup)(**kwargs)
         fn = load(run)
         fn(data)  # warm: compile kernels, fault in code, before the baseline
+        # Hand the warm run's freed heap pages back to the kernel, or the
+        # measured run would reuse them without raising the resident size and
+        # its allocations would go uncounted (how much glibc keeps depends on
+        # its adaptive mmap threshold, so it differs between candidates).
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
         with open("/proc/self/clear_refs", "w") as fh:
             fh.write("5")  # resets VmHWM to the current RSS
         base = _read_status_kib("VmRSS")

@@ -284,3 +284,18 @@ def emit_range_kernel(values, level, spacing, origin, row_voff, row_foff, row_eo
         s0, s1, s2 = s1, s2, s0
         u0, u1, u2 = u1, u2, u0
         b0, b1 = b1, b0
+
+
+@jit
+def exclusive_prefix_kernel(counts):
+    """Replace ``counts`` (flat) by its exclusive prefix sum, in place; returns the total.
+
+    In place because the counts are not needed once the offsets exist: the
+    offset arrays then take no memory of their own.
+    """
+    total = 0
+    for i in range(counts.shape[0]):
+        c = counts[i]
+        counts[i] = total
+        total += c
+    return total

@@ -8,7 +8,7 @@ from .._validate import as_scalar, as_vector, check_choice
 from ..mesh.mesh import Mesh
 from .._numba import num_threads
 from ._mc_kernels import (PARALLEL_MIN_FACES, PARALLEL_MIN_NODES, count_kernel, count_serial_kernel,
-                          emit_kernel, emit_serial_kernel)
+                          emit_kernel, emit_serial_kernel, exclusive_prefix_kernel)
 from ._mc_mesh import cancel_coincident_faces, trusted_mesh
 from ._mc_refine import refine_crossings
 
@@ -208,8 +208,6 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
 
 
 def _exclusive_prefix(counts: np.ndarray) -> np.ndarray:
-    """Exclusive prefix sum over the rows in row-major order, same shape."""
-    flat = counts.reshape(-1)
-    out = np.zeros_like(flat)
-    np.cumsum(flat[:-1], out=out[1:])
-    return out.reshape(counts.shape)
+    """Exclusive prefix sum over the rows in row-major order, in place (returns ``counts``)."""
+    exclusive_prefix_kernel(counts.reshape(-1))
+    return counts

@@ -178,8 +178,11 @@ def _mesh_blocks(vals, offs, shape, B):
     # make only triangles with a vertex off the grid: those are dropped.
     # Weld key of an edge or node vertex: its global code; extra (cell)
     # vertices stay unique.
-    vstart = np.zeros(nb + 1, dtype=np.int64)
-    np.cumsum(rv.reshape(nb, -1).sum(1), out=vstart[1:])
+    # The row offsets run over the blocks in order: a block's first row offset
+    # is where its vertices start.
+    vstart = np.empty(nb + 1, dtype=np.int64)
+    vstart[:nb] = voff.reshape(nb, -1)[:, 0]
+    vstart[nb] = n_main
     key = np.empty(len(verts), dtype=np.int64)
     valid = np.empty(len(verts), dtype=np.bool_)
     weld_keys_kernel(codes, verts, offs, vstart, n, shape, key, valid)
