@@ -6,7 +6,9 @@ Fields: a sphere and a torus (signed distances) and a gyroid, on n^3 grids over
 [-1, 1]^3, float32 and float64. Each peer gets its native input prepared
 outside the timed call (libigl: the values flattened with x fastest and the
 (n^3, 3) grid positions, in float64). Peak extra memory is measured in a fresh
-process with the harness's ``peak_extra_memory``.
+process with the harness's ``peak_extra_memory`` (resident-size rise of one
+call after a warm call, with the heap trimmed in between so that freed pages
+cannot be reused uncounted).
 
 Targets: cgkit's time at most 0.6x the fastest peer at 256^3 and 512^3, at most
 1.0x everywhere; peak extra memory on float32 input at most scikit-image's
