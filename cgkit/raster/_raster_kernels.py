@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._numba import jit, pjit, prange
-from ._setup_kernels import SUBPIXEL, SUBPIXEL_BITS, count_tiles, pixel_range
+from ._setup_kernels import SUBPIXEL, SUBPIXEL_BITS, count_tiles, owned as _owned, pixel_range
 
 
 @pjit
@@ -56,36 +56,23 @@ def bin_fill_kernel(rec_face, rec_xy, order, width, height, ts, ntx, oxmin, oxma
 
 
 @pjit
-def bin_fill_faces_kernel(rec_face, rec_xy, nf, clip_faces, piece_off, width, height, ts, ntx,
+def bin_fill_faces_kernel(rec_face, rec_xy, nf, kept, piece_off, width, height, ts, ntx,
                           oxmin, oxmax, oymin, oymax, pos, bins):
     """Fill pass matching the count fused into the setup's ``face_kernel``: the same
-    face chunks, each face's slot or its clipped pieces, in draw order."""
+    face chunks, each chunk's packed slots, a clipped face's pieces at its marked
+    slot, in draw order."""
     nchunks = pos.shape[0]
     for c in prange(nchunks):
-        for f in range(c * nf // nchunks, (c + 1) * nf // nchunks):
-            if rec_face[f] >= 0:
-                t0 = f
-                t1 = f + 1
-            elif clip_faces.shape[0] > 0:
-                i = np.searchsorted(clip_faces, f)
-                if i >= clip_faces.shape[0] or clip_faces[i] != f:
-                    continue
-                t0 = nf + piece_off[i]
-                t1 = nf + piece_off[i + 1]
-            else:
-                continue
-            for t in range(t0, t1):
-                _fill_tiles(rec_xy, np.int64(t), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c)
-
-
-@jit(inline="always")
-def _owned(a, b):
-    """Top-left rule (y up): the edge owns its samples if its inward normal (a, b)
-    points to +x, or it is horizontal with the interior below (b < 0).
-
-    This is the symbolic perturbation of the sample by (+eps, -eps^2): every
-    sample on a shared edge or vertex lands in exactly one triangle."""
-    return a > 0 or (a == 0 and b < 0)
+        s0 = c * nf // nchunks
+        for s in range(s0, s0 + kept[c]):
+            code = rec_face[s]
+            if code >= 0:
+                _fill_tiles(rec_xy, np.int64(s), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c)
+            elif code <= -2:
+                i = -2 - code
+                for t in range(nf + piece_off[i], nf + piece_off[i + 1]):
+                    _fill_tiles(rec_xy, np.int64(t), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins,
+                                c)
 
 
 #: Bin entries whose records are gathered at a time before rasterizing them.

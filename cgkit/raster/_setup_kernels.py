@@ -4,11 +4,13 @@ clipping, perspective divide, viewport, fixed-point snapping, culling.
 Private: no validation here. Every kernel takes contiguous arrays and writes
 into preallocated outputs. The public entry is :mod:`cgkit.raster.setup`.
 
-Record layout: slot ``f < F`` belongs to face ``f``; the pieces of clipped
-faces follow in slots ``F ...`` (face order); ``rec_face[t] = -1`` marks an
-empty slot (rejected, culled, zero area, or a clipped face):
+Record layout: slots ``0 .. F - 1`` hold the faces' records, packed per face
+chunk in face order (see :func:`face_kernel`); the pieces of clipped faces
+follow in slots ``F ...`` (face order). A negative ``rec_face[t]`` marks a
+slot without a record: ``-1`` unused, ``-2 - i`` the place in draw order of
+clipped face ``clip_faces[i]``, whose pieces are drawn there. Per slot:
 
-* ``rec_face[t]``  index of the original face;
+* ``rec_face[t]``  index of the original face (``>= 0`` for a record);
 * ``rec_map[t]``   ``-1``: the record's vertices are the face's (0, 1, 2);
   ``-2``: they are (0, 2, 1) (winding flipped to counter-clockwise);
   ``k >= 0``: the record is a clipped piece, ``side_clip[k]`` holds its three
@@ -41,15 +43,18 @@ MAX_POLY = 12
 
 
 @pjit
-def vertex_kernel(clip, width, height, gx, gy, vscr, vfix, vcode):
+def vertex_kernel(clip, width, height, gx, gy, clipmask, vscr, vfix, vcode):
     """Per vertex: outcode, screen position (unsnapped), depth, 1/w, snapped position.
 
     ``vscr[i] = (x_screen, y_screen, depth, 1/w)``, ``vfix[i] = (X, Y)``
     (1/256 pixel units). Only meaningful where the vertex needs no clipping.
+    Returns the number of vertices with an outcode bit in ``clipmask`` (when
+    it is 0, no face needs clipping).
     """
     n = clip.shape[0]
     hw = 0.5 * width
     hh = 0.5 * height
+    n_clip = 0
     for i in prange(n):
         x = clip[i, 0]
         y = clip[i, 1]
@@ -79,6 +84,7 @@ def vertex_kernel(clip, width, height, gx, gy, vscr, vfix, vcode):
         if y < -gy * w:
             c |= G_BOTTOM
         vcode[i] = c
+        n_clip += 1 if (c & clipmask) != 0 else 0
         if (c & (EPSW | GUARD_MASK)) == 0:
             iw = 1.0 / w
             sx = (x * iw + 1.0) * hw
@@ -96,6 +102,7 @@ def vertex_kernel(clip, width, height, gx, gy, vscr, vfix, vcode):
             vscr[i, 3] = 0.0
             vfix[i, 0] = 0
             vfix[i, 1] = 0
+    return n_clip
 
 
 @jit(inline="always")
@@ -134,6 +141,46 @@ def _triangle_setup(x0, y0, x1, y1, x2, y2, d0, d1, d2, width, height, cull):
     if hi_x < 0 or hi_y < 0 or lo_x >= width * SUBPIXEL or lo_y >= height * SUBPIXEL:
         return 0
     return 1 if area > 0 else 2
+
+
+@jit(inline="always")
+def owned(a, b):
+    """Top-left rule (y up): the edge owns its samples if its inward normal (a, b)
+    points to +x, or it is horizontal with the interior below (b < 0).
+
+    This is the symbolic perturbation of the sample by (+eps, -eps^2): every
+    sample on a shared edge or vertex lands in exactly one triangle."""
+    return a > 0 or (a == 0 and b < 0)
+
+
+#: A triangle whose sample bounding box holds at most this many samples is
+#: tested against them in the setup pass, and gets no record when it covers
+#: none (most sub-pixel triangles of a dense mesh).
+FEW_SAMPLES = 8
+
+
+@jit(inline="always")
+def _covers_a_sample(x0, y0, x1, y1, x2, y2, px0, px1, py0, py1, sox, soy):
+    """Whether the counter-clockwise snapped triangle covers a sample of pixels
+    ``[px0, px1] x [py0, py1]``: the visibility pass's exact edge test, top-left rule
+    included (sample ``s`` of pixel (px, py) at ``(256 px + sox[s], 256 py + soy[s])``)."""
+    a0 = y1 - y2
+    b0 = x2 - x1
+    a1 = y2 - y0
+    b1 = x0 - x2
+    a2 = y0 - y1
+    b2 = x1 - x0
+    c0 = -(a0 * x1 + b0 * y1) - (0 if owned(a0, b0) else 1)
+    c1 = -(a1 * x2 + b1 * y2) - (0 if owned(a1, b1) else 1)
+    c2 = -(a2 * x0 + b2 * y0) - (0 if owned(a2, b2) else 1)
+    for py in range(py0, py1 + 1):
+        for px in range(px0, px1 + 1):
+            for s in range(sox.shape[0]):
+                X = (px << SUBPIXEL_BITS) + sox[s]
+                Y = (py << SUBPIXEL_BITS) + soy[s]
+                if ((a0 * X + b0 * Y + c0) | (a1 * X + b1 * Y + c1) | (a2 * X + b2 * Y + c2)) >= 0:
+                    return True
+    return False
 
 
 @jit(inline="always")
@@ -320,30 +367,39 @@ def count_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, c
 @pjit
 def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy, clip_faces, piece_off,
                 rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map,
-                ts, ntx, oxmin, oxmax, oymin, oymax, counts):
-    """One pass over all faces: face ``f`` writes record slot ``f`` (``rec_face[f] = -1``
-    when it is rejected, culled, of zero area, clipped, or (with binning) its
-    bounding box holds no sample); the pieces of clipped
-    face ``clip_faces[i]`` go to slots ``F + piece_off[i] ...`` and side entries
-    ``piece_off[i] ...``.
+                ts, ntx, oxmin, oxmax, oymin, oymax, sox, soy, counts, kept):
+    """One pass over all faces, in ``kept.shape[0]`` contiguous chunks of faces.
 
-    Faces are split into ``counts.shape[0]`` contiguous chunks; each record
-    is also counted into ``counts[chunk, tile]`` for the tiles of size ``ts``
-    its sample bounding box touches (the binning count pass, fused here; pass
-    a (0, 0) ``counts`` to skip it).
+    Chunk ``c`` (faces ``f0 = c F // n ... f1``) writes its records to slots
+    ``f0, f0 + 1, ...`` in face order, packed: a face gets no slot when it is
+    rejected, culled, of zero area, or (with binning) covers no sample (its
+    bounding box holds none, or it holds at most ``FEW_SAMPLES`` and the exact
+    edge test covers none of them; ``sox, soy``: the sample offsets in
+    1/256 px). A clipped face ``clip_faces[i]`` takes a slot marked
+    ``rec_face = -2 - i`` (its place in draw order); its pieces go to slots
+    ``F + piece_off[i] ...`` and side entries ``piece_off[i] ...``.
+    ``kept[c]`` receives the chunk's slot count; its remaining slots get
+    ``rec_face = -1``. Packing keeps the record arrays' written memory to
+    the records that exist (a dense mesh keeps a fifth of its faces).
+
+    With binning, each record is also counted into ``counts[chunk, tile]``
+    for the tiles of size ``ts`` its sample bounding box touches (the binning
+    count pass, fused here; pass a (0, 0) ``counts`` to skip it).
     """
     nf = faces.shape[0]
-    nchunks = max(counts.shape[0], 1)
+    nchunks = kept.shape[0]
     binning = counts.shape[0] > 0
     for c in prange(nchunks):
-        for f in range(c * nf // nchunks, (c + 1) * nf // nchunks):
+        f0 = c * nf // nchunks
+        f1 = (c + 1) * nf // nchunks
+        t = f0
+        for f in range(f0, f1):
             i0 = faces[f, 0]
             i1 = faces[f, 1]
             i2 = faces[f, 2]
             c0 = vcode[i0]
             c1 = vcode[i1]
             c2 = vcode[i2]
-            rec_face[f] = -1
             if (c0 & c1 & c2 & REJECT_MASK) != 0:
                 continue
             planes = (c0 | c1 | c2) & clipmask
@@ -352,9 +408,11 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
                 k = piece_off[i]
                 n = _clip_face(f, faces, clip, planes, width, height, cull, gx, gy, True, nf + k, k,
                                rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map)
+                rec_face[t] = -2 - i
+                t += 1
                 if binning:
-                    for t in range(nf + k, nf + k + n):
-                        count_tiles(rec_xy, np.int64(t), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
+                    for p in range(nf + k, nf + k + n):
+                        count_tiles(rec_xy, np.int64(p), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
                 continue
             x0 = np.int64(vfix[i0, 0])
             y0 = np.int64(vfix[i0, 1])
@@ -375,16 +433,27 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
                 sy1 = min((max(y0, max(y1, y2)) - oymin) // SUBPIXEL, height - 1)
                 if sx0 > sx1 or sy0 > sy1:
                     continue
+                if (sx1 - sx0 + 1) * (sy1 - sy0 + 1) * sox.shape[0] <= FEW_SAMPLES:
+                    if r == 1:
+                        hit = _covers_a_sample(x0, y0, x1, y1, x2, y2, sx0, sx1, sy0, sy1, sox, soy)
+                    else:
+                        hit = _covers_a_sample(x0, y0, x2, y2, x1, y1, sx0, sx1, sy0, sy1, sox, soy)
+                    if not hit:
+                        continue
             if r == 1:
-                _write_record(f, f, -1, x0, y0, x1, y1, x2, y2, d0, d1, d2, vscr[i0, 0], vscr[i0, 1],
+                _write_record(t, f, -1, x0, y0, x1, y1, x2, y2, d0, d1, d2, vscr[i0, 0], vscr[i0, 1],
                               vscr[i1, 0], vscr[i1, 1], vscr[i2, 0], vscr[i2, 1], rec_face, rec_map, rec_xy,
                               rec_plane)
             else:
-                _write_record(f, f, -2, x0, y0, x2, y2, x1, y1, d0, d2, d1, vscr[i0, 0], vscr[i0, 1],
+                _write_record(t, f, -2, x0, y0, x2, y2, x1, y1, d0, d2, d1, vscr[i0, 0], vscr[i0, 1],
                               vscr[i2, 0], vscr[i2, 1], vscr[i1, 0], vscr[i1, 1], rec_face, rec_map, rec_xy,
                               rec_plane)
             if binning:
-                count_tiles(rec_xy, np.int64(f), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
+                count_tiles(rec_xy, np.int64(t), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
+            t += 1
+        kept[c] = t - f0
+        for e in range(t, f1):
+            rec_face[e] = -1
 
 
 @pjit

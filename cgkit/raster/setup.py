@@ -34,11 +34,15 @@ class Geometry:
     side_clip : (K, 3, 4) float64
     side_map : (K, 3, 3) float64
     order : (T,) int32
-        Records in draw order (face order; pieces of a clipped face in place
-        of the face). Slots with ``rec_face == -1`` are empty and skipped.
+        Slots in draw order (face order; pieces of a clipped face in place
+        of the face). Slots with a negative ``rec_face`` hold no record and
+        are skipped.
     clip_faces : (n,) int64
         The faces that were clipped (sorted); their pieces start at slot
         ``F + piece_off[i]``, ``piece_off`` (n + 1,) int64.
+    chunk_kept : (nchunks,) int64
+        Slots used by each face chunk (records packed from the chunk's first
+        slot; see :func:`._setup_kernels.face_kernel`).
     binning, bin_counts
         The binning parameters and the count pass result ``(nchunks, tiles)``
         when :func:`triangle_setup` was asked to bin, else None.
@@ -57,6 +61,7 @@ class Geometry:
     piece_off: np.ndarray | None = None
     binning: tuple | None = None
     bin_counts: np.ndarray | None = None
+    chunk_kept: np.ndarray | None = None
 
     @property
     def n_records(self) -> int:
@@ -80,9 +85,11 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
         Clip against the far plane (z_ndc >= -1). Without it, fragments behind
         the far plane still fail the depth test against the clear depth 1.0.
     binning : tuple, optional
-        ``(tile_size, (oxmin, oxmax, oymin, oymax), nchunks)``: also run the
-        binning count pass (fused into the setup pass) for tiles of that size
-        and sample offsets in 1/256 px; the visibility pass then only fills.
+        ``(tile_size, (oxmin, oxmax, oymin, oymax), nchunks, ((sx, sy), ...))``:
+        also run the binning count pass (fused into the setup pass) for tiles
+        of that size, the limits of the sample offsets and the offsets
+        themselves in 1/256 px; the visibility pass then only fills. Knowing
+        the samples, the pass also drops the triangles that cover none.
 
     Returns
     -------
@@ -107,15 +114,16 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
     vscr = np.empty((n, 4))
     vfix = np.empty((n, 2), np.int32)
     vcode = np.empty(n, np.int32)
-    if n:
-        K.vertex_kernel(clip, width, height, gx, gy, vscr, vfix, vcode)
     clipmask = K.NEAR | K.EPSW | K.GUARD_MASK | (K.FAR if clip_far else 0)
+    n_clip = K.vertex_kernel(clip, width, height, gx, gy, clipmask, vscr, vfix, vcode) if n else 0
     nf = faces.shape[0]
     cull = bool(cull_backfaces)
-    need = np.empty(nf, np.uint8)
-    if nf:
+    if nf and n_clip:
+        need = np.empty(nf, np.uint8)
         K.classify_kernel(faces, vcode, clipmask, need)
-    clip_faces = np.flatnonzero(need).astype(np.int64)
+        clip_faces = np.flatnonzero(need).astype(np.int64)
+    else:  # no vertex needs clipping, so no face does
+        clip_faces = np.zeros(0, np.int64)
     counts = np.empty(clip_faces.shape[0], np.int64)
     if clip_faces.shape[0]:
         K.clip_count_kernel(clip_faces, faces, clip, vcode, width, height, cull, clipmask, gx, gy, counts)
@@ -132,22 +140,27 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
     side_clip = np.empty((k, 3, 4))
     side_map = np.empty((k, 3, 3))
     if binning is not None:
-        ts, lims, nchunks = binning
+        ts, lims, nchunks, qoff = binning
         ntx = -(-width // ts)
         bin_counts = np.zeros((nchunks, ntx * -(-height // ts)), np.int64)
+        sox = np.array([q[0] for q in qoff], np.int64)
+        soy = np.array([q[1] for q in qoff], np.int64)
     else:
-        ts, lims, ntx = 1, (0, 0, 0, 0), 1
+        ts, lims, ntx, nchunks = 1, (0, 0, 0, 0), 1, 1
         bin_counts = np.zeros((0, 0), np.int64)
+        sox = soy = np.zeros(0, np.int64)
+    kept = np.zeros(nchunks, np.int64)
     if nf:
         K.face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy, clip_faces,
                       piece_off, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map,
-                      ts, ntx, *lims, bin_counts)
-    # draw order: each clipped face's pieces right after its (empty) slot
+                      ts, ntx, *lims, sox, soy, bin_counts, kept)
+    # draw order: each clipped face's pieces right after its marked slot
     if k:
-        order = np.insert(np.arange(nf, dtype=np.int32), np.repeat(clip_faces + 1, counts),
+        marks = np.flatnonzero(rec_face[:nf] <= -2)  # slot of clipped face i, in order of i
+        order = np.insert(np.arange(nf, dtype=np.int32), np.repeat(marks + 1, counts),
                           np.arange(nf, t, dtype=np.int32))
     else:
         order = np.arange(nf, dtype=np.int32)
     return Geometry(faces, vscr, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map, order,
                     clip_faces, piece_off, binning if binning is not None else None,
-                    bin_counts if binning is not None else None)
+                    bin_counts if binning is not None else None, kept)

@@ -45,9 +45,16 @@ def sample_limits(offsets):
     return (int(q[:, 0].min()), int(q[:, 0].max()), int(q[:, 1].min()), int(q[:, 1].max()))
 
 
+def quantized_offsets(offsets):
+    """The sample offsets in 1/256 px, ``((sx, sy), ...)`` (ints, hashable)."""
+    q = np.round(np.asarray(offsets) * SUBPIXEL).astype(np.int64)
+    return tuple((int(x), int(y)) for x, y in q)
+
+
 def binning_for(n_faces, offsets, tile_size=None):
     """The ``binning`` argument of :func:`triangle_setup` matching :func:`visibility_pass`."""
-    return (tile_size or tile_size_for(offsets.shape[0]), sample_limits(offsets), chunks_for(n_faces))
+    return (tile_size or tile_size_for(offsets.shape[0]), sample_limits(offsets), chunks_for(n_faces),
+            quantized_offsets(offsets))
 
 
 def _balanced_order(costs, threads):
@@ -112,7 +119,7 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     sfy = np.ascontiguousarray(offsets[:, 1], dtype=np.float64)
     lims = sample_limits(offsets)
     fused = (mode == "zbuffer" and order is geometry.order
-             and geometry.binning == (ts, lims, chunks_for(geometry.faces.shape[0])))
+             and geometry.binning == (ts, lims, chunks_for(geometry.faces.shape[0]), quantized_offsets(offsets)))
     if fused:  # the count pass ran inside the setup pass
         counts = geometry.bin_counts
     else:
@@ -126,7 +133,7 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     pos = np.ascontiguousarray(pos)
     bins = np.empty(int(tile_start[-1]), np.int32)
     if fused:
-        R.bin_fill_faces_kernel(geometry.rec_face, geometry.rec_xy, geometry.faces.shape[0], geometry.clip_faces,
+        R.bin_fill_faces_kernel(geometry.rec_face, geometry.rec_xy, geometry.faces.shape[0], geometry.chunk_kept,
                                 geometry.piece_off, w, h, ts, ntx, *lims, pos, bins)
     else:
         R.bin_fill_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, ts, ntx, *lims, pos, bins)

@@ -1,0 +1,100 @@
+"""With binning, the setup pass drops triangles that cover no sample (most sub-pixel
+triangles of a dense mesh). Nothing it drops could have been drawn: the coverage
+of every sample, counted over all triangles (hidden ones included), is unchanged."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from cgkit.raster import DrawCall, coverage_counts, render, sample_pattern, triangle_setup
+from cgkit.raster.visibility import binning_for, visibility_pass
+
+from tests.raster._raster_reference import clip_from_screen
+
+
+def _soup(n, w, h, size, seed):
+    """Small triangles; a third of the vertices sit exactly on sample positions or pixel corners,
+    so edges and vertices through samples exercise the top-left rule."""
+    rng = np.random.default_rng(seed)
+    centre = rng.uniform([0.0, 0.0], [w, h], (n, 1, 2))
+    xy = centre + rng.uniform(-size, size, (n, 3, 2))
+    snap = rng.random((n, 3)) < 1 / 3
+    grid = np.floor(xy * 8) / 8  # sample offsets of the patterns used are multiples of 1/8
+    xy = np.where(snap[..., None], grid, xy)
+    xy = np.round(xy * 256) / 256
+    return clip_from_screen(xy.reshape(-1, 2), w, h, z=rng.uniform(-0.5, 0.5, 3 * n)), \
+        np.arange(3 * n, dtype=np.int64).reshape(n, 3)
+
+
+@pytest.mark.parametrize("samples", [1, 4])
+@pytest.mark.parametrize("size", [0.3, 0.8, 2.0])
+def test_dropped_triangles_cover_no_sample(samples, size):
+    w, h = 40, 30
+    clip, faces = _soup(3000, w, h, size, seed=int(10 * size) + samples)
+    off = sample_pattern(samples)
+    plain = triangle_setup(clip, faces, w, h)
+    binned = triangle_setup(clip, faces, w, h, binning=binning_for(len(faces), off))
+    # records are packed (slots differ): compare them by face
+    r0, r1 = np.flatnonzero(plain.rec_face >= 0), np.flatnonzero(binned.rec_face >= 0)
+    f0, f1 = plain.rec_face[r0], binned.rec_face[r1]
+    assert np.isin(f1, f0).all()  # nothing new appears
+    by_face = np.full(len(faces), -1)
+    by_face[f0] = r0
+    np.testing.assert_array_equal(binned.rec_xy[r1], plain.rec_xy[by_face[f1]])
+    dropped = np.isin(plain.rec_face, f0[~np.isin(f0, f1)])
+    assert dropped.sum() > 100  # the case exercises the drop
+    # the dropped records alone cover nothing; all records cover exactly what the kept ones do
+    only_dropped = dataclasses.replace(plain, rec_face=np.where(dropped, plain.rec_face, -1).astype(np.int32))
+    assert not coverage_counts(only_dropped, off, w, h).any()
+    np.testing.assert_array_equal(coverage_counts(binned, off, w, h), coverage_counts(plain, off, w, h))
+
+
+@pytest.mark.parametrize("samples", [1, 4])
+def test_render_is_unchanged_by_the_drop(samples):
+    # the z-buffer render (fused binning, drop on) equals the visibility of the full record set
+    w, h = 40, 30
+    clip, faces = _soup(3000, w, h, 0.6, seed=7)
+    off = sample_pattern(samples)
+    fb = render([DrawCall(clip, faces)], width=w, height=h, samples=samples)
+    plain = triangle_setup(clip, faces, w, h)
+    depth = np.ones((h, w, samples), np.float32)
+    ids = np.full((h, w, samples), -1, np.int32)
+    visibility_pass(plain, plain.order, off, depth, ids, 0, mode="zbuffer")
+    faces_hit = np.where(ids >= 0, plain.rec_face[np.maximum(ids, 0)], -1)
+    if samples == 1:  # one sample: the framebuffer keeps only the pixel arrays
+        np.testing.assert_array_equal(fb.depth, depth[..., 0])
+        np.testing.assert_array_equal(fb.triangle_id, faces_hit[..., 0])
+    else:
+        np.testing.assert_array_equal(fb.sample_depth, depth)
+        np.testing.assert_array_equal(fb.sample_triangle_id, faces_hit)
+    assert (faces_hit >= 0).mean() > 0.2
+
+
+@pytest.mark.parametrize("samples", [1, 4])
+def test_packed_records_keep_draw_order_across_chunks_and_clipping(samples):
+    # Records are packed per face chunk and clipped faces' pieces are drawn at their marked
+    # slot. Every triangle appears twice (the copy F faces later): with the strict depth test
+    # the first copy must win everywhere, across the chunk boundaries and for clipped pieces.
+    rng = np.random.default_rng(3)
+    w, h, n = 48, 36, 4500
+    centre = rng.uniform(-1.1, 1.1, (n, 1, 2))
+    xy = centre + rng.uniform(-0.25, 0.25, (n, 3, 2))
+    wc = rng.uniform(0.5, 2.0, (n, 3))
+    z = rng.uniform(-0.9, 1.3, (n, 3)) * wc  # z > w: in front of the near plane, clipped
+    clip = np.concatenate([xy * wc[..., None], z[..., None], wc[..., None]], axis=2).reshape(-1, 4)
+    tris = np.arange(3 * n).reshape(n, 3)
+    faces = np.concatenate([tris, tris])
+    fb = render([DrawCall(clip, faces)], width=w, height=h, samples=samples)
+    plain = triangle_setup(np.ascontiguousarray(clip), faces, w, h)
+    assert len(plain.clip_faces) > 100 and plain.clip_faces.min() < n / 3 and plain.clip_faces.max() > n
+    off = sample_pattern(samples)
+    depth = np.ones((h, w, samples), np.float32)
+    ids = np.full((h, w, samples), -1, np.int32)
+    visibility_pass(plain, plain.order, off, depth, ids, 0, mode="zbuffer")
+    hit = np.where(ids >= 0, plain.rec_face[np.maximum(ids, 0)], -1)
+    assert hit.max() < n and (hit >= 0).mean() > 0.5  # the first copies win
+    got = fb.triangle_id[..., None] if samples == 1 else fb.sample_triangle_id
+    np.testing.assert_array_equal(got, hit)
+    np.testing.assert_array_equal(fb.depth if samples == 1 else fb.sample_depth,
+                                  depth[..., 0] if samples == 1 else depth)
