@@ -128,7 +128,8 @@ def as_vector(name: str, value, dim: int = 3, *, dtype=np.float64) -> np.ndarray
     return a
 
 
-def as_faces(name: str, value, n_vertices: int | None = None, *, corners: int = 3) -> np.ndarray:
+def as_faces(name: str, value, n_vertices: int | None = None, *, corners: int = 3,
+             check_range: bool = True) -> np.ndarray:
     """Convert ``value`` to a contiguous (F, corners) int64 index array.
 
     Parameters
@@ -141,6 +142,10 @@ def as_faces(name: str, value, n_vertices: int | None = None, *, corners: int = 
         When given, every index must lie in ``[0, n_vertices)``.
     corners : int
         Vertices per face (3 for triangles).
+    check_range : bool
+        Check the indices (no negative ones, and below ``n_vertices``). False
+        leaves that pass to a caller whose kernel checks every index it reads
+        and then calls this function again to raise the message.
 
     Raises
     ------
@@ -163,7 +168,7 @@ def as_faces(name: str, value, n_vertices: int | None = None, *, corners: int = 
     elif a.dtype.kind not in "iub":
         raise TypeError(f"`{name}` must hold integer indices; got dtype {a.dtype}")
     a = np.ascontiguousarray(a, dtype=np.int64)
-    if a.size:
+    if a.size and check_range:
         lo, hi = _int_range(a)
         if lo < 0:
             raise ValueError(f"`{name}` holds a negative index ({lo})")

@@ -359,6 +359,12 @@ def count_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, c
     px0, px1, py0, py1 = pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
     if px0 > px1 or py0 > py1:
         return
+    count_range(px0, px1, py0, py1, ts, ntx, counts, c)
+
+
+@jit(inline="always")
+def count_range(px0, px1, py0, py1, ts, ntx, counts, c):
+    """Add one to ``counts[c, tile]`` of every tile that pixels ``[px0, px1] x [py0, py1]`` touch."""
     for ty in range(py0 // ts, py1 // ts + 1):
         for tx in range(px0 // ts, px1 // ts + 1):
             counts[c, ty * ntx + tx] += 1
@@ -378,8 +384,9 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
     1/256 px). A clipped face ``clip_faces[i]`` takes a slot marked
     ``rec_face = -2 - i`` (its place in draw order); its pieces go to slots
     ``F + piece_off[i] ...`` and side entries ``piece_off[i] ...``.
-    ``kept[c]`` receives the chunk's slot count; its remaining slots get
-    ``rec_face = -1``. Packing keeps the record arrays' written memory to
+    ``kept[c]`` receives the chunk's slot count, or -1 when the chunk has a
+    face index outside ``[0, N)`` (such a face is skipped unread); its
+    remaining slots get ``rec_face = -1``. Packing keeps the record arrays' written memory to
     the records that exist (a dense mesh keeps a fifth of its faces).
 
     With binning, each record is also counted into ``counts[chunk, tile]``
@@ -387,16 +394,21 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
     count pass, fused here; pass a (0, 0) ``counts`` to skip it).
     """
     nf = faces.shape[0]
+    nv = np.uint64(vcode.shape[0])
     nchunks = kept.shape[0]
     binning = counts.shape[0] > 0
     for c in prange(nchunks):
         f0 = c * nf // nchunks
         f1 = (c + 1) * nf // nchunks
         t = f0
+        in_range = True
         for f in range(f0, f1):
             i0 = faces[f, 0]
             i1 = faces[f, 1]
             i2 = faces[f, 2]
+            if np.uint64(i0) >= nv or np.uint64(i1) >= nv or np.uint64(i2) >= nv:
+                in_range = False  # nothing is read through it; the caller raises
+                continue
             c0 = vcode[i0]
             c1 = vcode[i1]
             c2 = vcode[i2]
@@ -426,6 +438,7 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
             r = _triangle_setup(x0, y0, x1, y1, x2, y2, d0, d1, d2, width, height, cull)
             if r == 0:
                 continue
+            sx0 = sx1 = sy0 = sy1 = np.int64(0)
             if binning:  # the sample offsets are known: a triangle between the samples gets no record
                 sx0 = max(-((oxmax - min(x0, min(x1, x2))) // SUBPIXEL), 0)
                 sx1 = min((max(x0, max(x1, x2)) - oxmin) // SUBPIXEL, width - 1)
@@ -448,10 +461,10 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
                 _write_record(t, f, -2, x0, y0, x2, y2, x1, y1, d0, d2, d1, vscr[i0, 0], vscr[i0, 1],
                               vscr[i2, 0], vscr[i2, 1], vscr[i1, 0], vscr[i1, 1], rec_face, rec_map, rec_xy,
                               rec_plane)
-            if binning:
-                count_tiles(rec_xy, np.int64(t), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
+            if binning:  # the sample bounding box found above is the record's pixel range
+                count_range(sx0, sx1, sy0, sy1, ts, ntx, counts, c)
             t += 1
-        kept[c] = t - f0
+        kept[c] = t - f0 if in_range else -1
         for e in range(t, f1):
             rec_face[e] = -1
 

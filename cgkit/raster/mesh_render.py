@@ -72,8 +72,10 @@ def render_mesh(vertices, faces, camera, *, width, height, samples=1, mode="norm
     if not isinstance(camera, Camera):
         raise TypeError(f"`camera` must be a cgkit.transform.Camera; got {type(camera).__name__}")
     check_choice("mode", mode, MODES)
-    v = as_points("vertices", vertices, 3)
-    f = as_faces("faces", faces, v.shape[0])
+    # Finiteness and the index range are checked during the render, by the passes
+    # that read every vertex and face anyway (DrawCall._trusted).
+    v = as_points("vertices", vertices, 3, finite=False)
+    f = as_faces("faces", faces, check_range=False)
     mvp = camera.model_view_projection(model)
     eye = np.asarray(camera.eye, dtype=np.float64)
     if model is not None:
@@ -90,9 +92,9 @@ def render_mesh(vertices, faces, camera, *, width, height, samples=1, mode="norm
             if n.shape[0] != v.shape[0]:
                 raise ValueError(f"`normals` must have one row per vertex ({v.shape[0]}); got {n.shape[0]}")
         attrs = {"normal": n}
-        # n and v are validated above
+        # n is validated above; the finiteness of v is checked by the render (DrawCall._trusted)
         fragment = programs._normal(n) if mode == "normal" else programs._headlight(n, v, eye)
     if not isinstance(cull_backfaces, (bool, np.bool_)):
         raise TypeError(f"`cull_backfaces` must be a bool; got {type(cull_backfaces).__name__}")
-    draw = DrawCall._trusted(v, f, mvp, fragment, attrs, cull_backfaces)  # validated above
+    draw = DrawCall._trusted(v, f, mvp, fragment, attrs, cull_backfaces)
     return render([draw], width=width, height=height, samples=samples, **options)

@@ -106,7 +106,11 @@ class DrawCall:
 
     @classmethod
     def _trusted(cls, vertices, faces, transform, fragment, attributes, cull_backfaces):
-        """A DrawCall from arguments already validated (contiguous float64 / int64)."""
+        """A DrawCall from contiguous float64 vertices and int64 faces of the right shapes.
+
+        Vertex finiteness and the face index range may be left unchecked: the
+        transform's non-finite count and the setup pass's index check report
+        them with the validators' messages during :func:`render`."""
         d = object.__new__(cls)
         for k, v in (("vertices", vertices), ("faces", faces), ("transform", transform), ("fragment", fragment),
                      ("attributes", dict(attributes)), ("cull_backfaces", bool(cull_backfaces))):
@@ -119,6 +123,9 @@ class DrawCall:
         m = np.eye(4) if self.transform is None else self.transform
         clip = np.empty((v.shape[0], 4))
         if v.shape[0] and transform_kernel(v, np.ascontiguousarray(m), clip) > 0:
+            # a non-finite vertex makes its clip coordinates non-finite too, so the
+            # count also reports vertices passed on unchecked (render_mesh)
+            check_finite("vertices", v)
             check_finite("vertices (after `transform`)", clip)
         return clip
 

@@ -11,6 +11,7 @@ import dataclasses
 
 import numpy as np
 
+from .._validate import as_faces
 from . import _setup_kernels as K
 
 __all__ = ["Geometry", "triangle_setup", "MAX_RESOLUTION"]
@@ -76,7 +77,8 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
     clip : ndarray, shape (N, 4), float64, contiguous
         Clip-space vertex positions (validated by the caller).
     faces : ndarray, shape (F, 3), int64, contiguous
-        Vertex indices (validated by the caller).
+        Vertex indices. Their range is checked here, on the way (an index
+        outside ``[0, N)`` raises the validators' ValueError naming `faces`).
     width, height : int
         Framebuffer size.
     cull_backfaces : bool
@@ -119,6 +121,7 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
     nf = faces.shape[0]
     cull = bool(cull_backfaces)
     if nf and n_clip:
+        as_faces("faces", faces, n)  # the clipping passes read through the indices: check first
         need = np.empty(nf, np.uint8)
         K.classify_kernel(faces, vcode, clipmask, need)
         clip_faces = np.flatnonzero(need).astype(np.int64)
@@ -154,6 +157,9 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
         K.face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy, clip_faces,
                       piece_off, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map,
                       ts, ntx, *lims, sox, soy, bin_counts, kept)
+        if kept.min() < 0:  # the face pass found an index out of range
+            as_faces("faces", faces, n)
+            raise ValueError(f"`faces` holds an index outside [0, {n})")
     # draw order: each clipped face's pieces right after its marked slot
     if k:
         marks = np.flatnonzero(rec_face[:nf] <= -2)  # slot of clipped face i, in order of i

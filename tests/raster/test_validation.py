@@ -125,3 +125,34 @@ def test_render_mesh_rejects_bad_camera_mode_normals():
         render_mesh(TRI, F, Camera(), width=4, height=4, normals=np.zeros((2, 3)))
     with pytest.raises(ValueError, match="faces"):
         render_mesh(TRI, [[0, 1, 5]], Camera(), width=4, height=4)
+
+
+@pytest.mark.parametrize("mode", ["shaded", "depth"])
+@pytest.mark.parametrize("bad", [np.nan, np.inf])
+def test_render_mesh_checks_vertices_during_the_render(mode, bad):
+    # with normals given (or depth mode) no vertex-normal pass runs first: the
+    # transform's non-finite count must report the vertices, naming them
+    v = TRI.copy()
+    v[2, 1] = bad
+    msg = r"`vertices` must be finite; got 1 non-finite value\(s\), first at index \(2, 1\)"
+    with pytest.raises(ValueError, match=msg):
+        render_mesh(v, F, Camera(), width=4, height=4, mode=mode, normals=np.tile([0.0, 0.0, 1.0], (3, 1)))
+
+
+@pytest.mark.parametrize("where", ["first", "last"])
+@pytest.mark.parametrize("value, match", [(10**6, "past the vertex count"), (-1, "negative")])
+@pytest.mark.parametrize("near_clipped", [False, True])
+def test_render_mesh_checks_face_indices_during_the_render(where, value, match, near_clipped):
+    # many faces (several face chunks), the bad index in the first or the last one; with a
+    # vertex in front of the near plane the clipping passes run first and check up front
+    rng = np.random.default_rng(0)
+    v = rng.uniform(-1, 1, (3000, 3))
+    if near_clipped:
+        v[0] = (0.0, 0.0, 4.9)  # the camera sits at z = 5 looking down -z
+    f = rng.integers(0, len(v), (20000, 3))
+    f[0 if where == "first" else -1, 1] = value
+    n = np.tile([0.0, 0.0, 1.0], (len(v), 1))
+    cam = Camera(eye=(0.0, 0.0, 5.0), near=0.5)
+    with pytest.raises(ValueError, match="faces") as e:
+        render_mesh(v, f, cam, width=16, height=16, normals=n)
+    assert e.match(match)
