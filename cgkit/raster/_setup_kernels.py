@@ -42,6 +42,54 @@ GUARD_MASK = G_RIGHT | G_LEFT | G_TOP | G_BOTTOM
 MAX_POLY = 12
 
 
+@jit(inline="always")
+def _vertex(i, x, y, z, w, hw, hh, gx, gy, clipmask, vscr, vfix, vcode):
+    """Outcode, screen position, depth, 1/w and snapped position of vertex ``i`` at
+    clip position (x, y, z, w); returns 1 when its outcode has a bit in ``clipmask``."""
+    c = 0
+    if w - z < 0.0:
+        c |= NEAR
+    if w < EPS_W:
+        c |= EPSW
+    if w + z < 0.0:
+        c |= FAR
+    if x > w:
+        c |= RIGHT
+    if x < -w:
+        c |= LEFT
+    if y > w:
+        c |= TOP
+    if y < -w:
+        c |= BOTTOM
+    if x > gx * w:
+        c |= G_RIGHT
+    if x < -gx * w:
+        c |= G_LEFT
+    if y > gy * w:
+        c |= G_TOP
+    if y < -gy * w:
+        c |= G_BOTTOM
+    vcode[i] = c
+    if (c & (EPSW | GUARD_MASK)) == 0:
+        iw = 1.0 / w
+        sx = (x * iw + 1.0) * hw
+        sy = (y * iw + 1.0) * hh
+        vscr[i, 0] = sx
+        vscr[i, 1] = sy
+        vscr[i, 2] = 0.5 - 0.5 * z * iw
+        vscr[i, 3] = iw
+        vfix[i, 0] = np.int32(np.floor(sx * SUBPIXEL + 0.5))
+        vfix[i, 1] = np.int32(np.floor(sy * SUBPIXEL + 0.5))
+    else:
+        vscr[i, 0] = 0.0
+        vscr[i, 1] = 0.0
+        vscr[i, 2] = 0.0
+        vscr[i, 3] = 0.0
+        vfix[i, 0] = 0
+        vfix[i, 1] = 0
+    return 1 if (c & clipmask) != 0 else 0
+
+
 @pjit
 def vertex_kernel(clip, width, height, gx, gy, clipmask, vscr, vfix, vcode):
     """Per vertex: outcode, screen position (unsnapped), depth, 1/w, snapped position.
@@ -51,58 +99,59 @@ def vertex_kernel(clip, width, height, gx, gy, clipmask, vscr, vfix, vcode):
     Returns the number of vertices with an outcode bit in ``clipmask`` (when
     it is 0, no face needs clipping).
     """
-    n = clip.shape[0]
     hw = 0.5 * width
     hh = 0.5 * height
     n_clip = 0
-    for i in prange(n):
-        x = clip[i, 0]
-        y = clip[i, 1]
-        z = clip[i, 2]
-        w = clip[i, 3]
-        c = 0
-        if w - z < 0.0:
-            c |= NEAR
-        if w < EPS_W:
-            c |= EPSW
-        if w + z < 0.0:
-            c |= FAR
-        if x > w:
-            c |= RIGHT
-        if x < -w:
-            c |= LEFT
-        if y > w:
-            c |= TOP
-        if y < -w:
-            c |= BOTTOM
-        if x > gx * w:
-            c |= G_RIGHT
-        if x < -gx * w:
-            c |= G_LEFT
-        if y > gy * w:
-            c |= G_TOP
-        if y < -gy * w:
-            c |= G_BOTTOM
-        vcode[i] = c
-        n_clip += 1 if (c & clipmask) != 0 else 0
-        if (c & (EPSW | GUARD_MASK)) == 0:
-            iw = 1.0 / w
-            sx = (x * iw + 1.0) * hw
-            sy = (y * iw + 1.0) * hh
-            vscr[i, 0] = sx
-            vscr[i, 1] = sy
-            vscr[i, 2] = 0.5 - 0.5 * z * iw
-            vscr[i, 3] = iw
-            vfix[i, 0] = np.int32(np.floor(sx * SUBPIXEL + 0.5))
-            vfix[i, 1] = np.int32(np.floor(sy * SUBPIXEL + 0.5))
-        else:
-            vscr[i, 0] = 0.0
-            vscr[i, 1] = 0.0
-            vscr[i, 2] = 0.0
-            vscr[i, 3] = 0.0
-            vfix[i, 0] = 0
-            vfix[i, 1] = 0
+    for i in prange(clip.shape[0]):
+        n_clip += _vertex(i, clip[i, 0], clip[i, 1], clip[i, 2], clip[i, 3], hw, hh, gx, gy, clipmask,
+                          vscr, vfix, vcode)
     return n_clip
+
+
+@pjit
+def transform_vertex_kernel(vertices, m, width, height, gx, gy, clipmask, vscr, vfix, vcode):
+    """:func:`vertex_kernel` of the clip positions ``m @ [v_i, 1]`` (``m @ v_i`` for
+    (N, 4) vertices), computed on the fly with :func:`transform_kernel`'s arithmetic
+    (bit-identical) and not stored. Returns ``(n_clip, n_bad)``: the vertices
+    needing clipping and the non-finite clip coordinates."""
+    k = vertices.shape[1]
+    hw = 0.5 * width
+    hh = 0.5 * height
+    n_clip = 0
+    n_bad = 0
+    for i in prange(vertices.shape[0]):
+        x, y, z, w = _transform(vertices, m, i, k)
+        n_bad += _n_nonfinite(x, y, z, w)
+        n_clip += _vertex(i, x, y, z, w, hw, hh, gx, gy, clipmask, vscr, vfix, vcode)
+    return n_clip, n_bad
+
+
+@jit(inline="always")
+def _n_nonfinite(x, y, z, w):
+    """How many of the four values are NaN or infinite."""
+    return (0 if np.isfinite(x) else 1) + (0 if np.isfinite(y) else 1) + (0 if np.isfinite(z) else 1) + \
+        (0 if np.isfinite(w) else 1)
+
+
+@jit(inline="always")
+def _transform(vertices, m, i, k):
+    """Clip position of vertex ``i``: ``m @ [v, 1]`` (k = 3) or ``m @ v`` (k = 4),
+    each row summed left to right from ``m[r, 3]`` (k = 3) or 0."""
+    a = vertices[i, 0]
+    b = vertices[i, 1]
+    c = vertices[i, 2]
+    if k == 3:
+        x = m[0, 3] + m[0, 0] * a + m[0, 1] * b + m[0, 2] * c
+        y = m[1, 3] + m[1, 0] * a + m[1, 1] * b + m[1, 2] * c
+        z = m[2, 3] + m[2, 0] * a + m[2, 1] * b + m[2, 2] * c
+        w = m[3, 3] + m[3, 0] * a + m[3, 1] * b + m[3, 2] * c
+    else:
+        d = vertices[i, 3]
+        x = 0.0 + m[0, 0] * a + m[0, 1] * b + m[0, 2] * c + m[0, 3] * d
+        y = 0.0 + m[1, 0] * a + m[1, 1] * b + m[1, 2] * c + m[1, 3] * d
+        z = 0.0 + m[2, 0] * a + m[2, 1] * b + m[2, 2] * c + m[2, 3] * d
+        w = 0.0 + m[3, 0] * a + m[3, 1] * b + m[3, 2] * c + m[3, 3] * d
+    return x, y, z, w
 
 
 @jit(inline="always")
@@ -477,11 +526,10 @@ def transform_kernel(vertices, m, out):
     k = vertices.shape[1]
     bad = 0
     for i in prange(vertices.shape[0]):
-        for r in range(4):
-            acc = m[r, 3] if k == 3 else 0.0
-            for c in range(k):
-                acc += m[r, c] * vertices[i, c]
-            out[i, r] = acc
-            if not np.isfinite(acc):
-                bad += 1
+        x, y, z, w = _transform(vertices, m, i, k)
+        out[i, 0] = x
+        out[i, 1] = y
+        out[i, 2] = z
+        out[i, 3] = w
+        bad += _n_nonfinite(x, y, z, w)
     return bad

@@ -28,7 +28,7 @@ from .framebuffer import Framebuffer
 from .programs import FragmentProgram
 from .reconstruct import resolve
 from .samples import sample_pattern
-from .setup import MAX_RESOLUTION, triangle_setup
+from .setup import MAX_RESOLUTION, triangle_setup, vertex_stage
 from .shading import shade_draw
 from .visibility import binning_for, painter_order, visibility_pass
 from . import _fragment_kernels as F
@@ -116,6 +116,16 @@ class DrawCall:
                      ("attributes", dict(attributes)), ("cull_backfaces", bool(cull_backfaces))):
             object.__setattr__(d, k, v)
         return d
+
+    def _vertex_stage(self, width, height, clip_far):
+        """The setup's vertex pass on the fly from the positions (no clip array); raises
+        on non-finite clip coordinates like :meth:`clip_positions`."""
+        m = np.eye(4) if self.transform is None else np.ascontiguousarray(self.transform)
+        st = vertex_stage(self.vertices, m, width, height, clip_far=clip_far)
+        if st.n_bad:
+            self.clip_positions()  # raises, naming the vertices or the transform result
+            raise ValueError("`vertices` (after `transform`) must be finite")
+        return st
 
     def clip_positions(self) -> np.ndarray:
         """(N, 4) clip-space positions ``[v, 1] @ transform.T``."""
@@ -241,13 +251,15 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
     if not draws:
         depth_buf[:] = 1.0
         id_buf[:] = -1
-    clips = [d.clip_positions() for d in draws]  # validates every transform result before any rendering
+    # the vertex pass of every draw call first: it validates every transform result before any rendering
+    stages = [d._vertex_stage(w, h, bool(clip_far)) for d in draws]
     geoms, bases = [], []
     base = 0
-    for d, clip in zip(draws, clips):
+    for d, st in zip(draws, stages):
         binning = binning_for(d.faces.shape[0], offsets, tile_size) if visibility == "zbuffer" else None
-        g = triangle_setup(clip, d.faces, w, h, cull_backfaces=d.cull_backfaces,
-                           clip_far=bool(clip_far), binning=binning)
+        # clip positions are stored only when some face needs clipping
+        g = triangle_setup(d.clip_positions() if st.n_clip else None, d.faces, w, h,
+                           cull_backfaces=d.cull_backfaces, clip_far=bool(clip_far), binning=binning, stage=st)
         if base + g.n_records >= 2**31 - 1:
             raise ValueError("`draws`: more than 2**31 - 2 triangles in total after clipping")
         order = painter_order(g) if visibility == "painter" else g.order

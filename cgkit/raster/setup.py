@@ -14,7 +14,7 @@ import numpy as np
 from .._validate import as_faces
 from . import _setup_kernels as K
 
-__all__ = ["Geometry", "triangle_setup", "MAX_RESOLUTION"]
+__all__ = ["Geometry", "VertexStage", "triangle_setup", "vertex_stage", "MAX_RESOLUTION"]
 
 #: Largest accepted width or height (keeps fixed-point edge functions exact in int64).
 MAX_RESOLUTION = 1 << 15
@@ -69,7 +69,48 @@ class Geometry:
         return int(self.rec_face.shape[0])
 
 
-def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far=False, binning=None):
+@dataclasses.dataclass(frozen=True, eq=False)
+class VertexStage:
+    """The vertex pass of one draw call (see :func:`vertex_stage`)."""
+
+    vscr: np.ndarray
+    vfix: np.ndarray
+    vcode: np.ndarray
+    n_clip: int
+    n_bad: int
+
+
+def _clipmask(clip_far):
+    return K.NEAR | K.EPSW | K.GUARD_MASK | (K.FAR if clip_far else 0)
+
+
+def _guard(width, height):
+    return 1.0 + 2.0 * K.GUARD_BAND / width, 1.0 + 2.0 * K.GUARD_BAND / height
+
+
+def vertex_stage(vertices, transform, width, height, *, clip_far=False):
+    """The vertex pass straight from positions: clip positions ``transform @ [v, 1]``
+    are computed per vertex and not stored (they are only needed when a face is
+    clipped; see :func:`triangle_setup`'s ``stage``).
+
+    ``vertices`` (N, 3) or (N, 4) and ``transform`` (4, 4) are contiguous
+    float64. ``n_bad`` counts the non-finite clip coordinates (the caller
+    raises); ``n_clip`` the vertices that need clipping.
+    """
+    n = vertices.shape[0]
+    vscr = np.empty((n, 4))
+    vfix = np.empty((n, 2), np.int32)
+    vcode = np.empty(n, np.int32)
+    n_clip = n_bad = 0
+    if n:
+        gx, gy = _guard(width, height)
+        n_clip, n_bad = K.transform_vertex_kernel(vertices, transform, width, height, gx, gy, _clipmask(clip_far),
+                                                  vscr, vfix, vcode)
+    return VertexStage(vscr, vfix, vcode, int(n_clip), int(n_bad))
+
+
+def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far=False, binning=None,
+                   stage=None):
     """Trivial reject, clip, divide, viewport and snap a batch of triangles.
 
     Parameters
@@ -92,6 +133,10 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
         of that size, the limits of the sample offsets and the offsets
         themselves in 1/256 px; the visibility pass then only fills. Knowing
         the samples, the pass also drops the triangles that cover none.
+    stage : VertexStage, optional
+        The vertex pass, already run by :func:`vertex_stage` with the same
+        size and ``clip_far``; ``clip`` is then only needed (and may be None)
+        when ``stage.n_clip`` is 0.
 
     Returns
     -------
@@ -110,14 +155,19 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
     vertices with respect to the original face. Vertices are then snapped to
     1/256 pixel; triangles whose snapped area is zero are skipped.
     """
-    n = clip.shape[0]
-    gx = 1.0 + 2.0 * K.GUARD_BAND / width
-    gy = 1.0 + 2.0 * K.GUARD_BAND / height
-    vscr = np.empty((n, 4))
-    vfix = np.empty((n, 2), np.int32)
-    vcode = np.empty(n, np.int32)
-    clipmask = K.NEAR | K.EPSW | K.GUARD_MASK | (K.FAR if clip_far else 0)
-    n_clip = K.vertex_kernel(clip, width, height, gx, gy, clipmask, vscr, vfix, vcode) if n else 0
+    gx, gy = _guard(width, height)
+    clipmask = _clipmask(clip_far)
+    if stage is not None:
+        vscr, vfix, vcode, n_clip = stage.vscr, stage.vfix, stage.vcode, stage.n_clip
+        n = vscr.shape[0]
+        if clip is None:
+            clip = np.empty((0, 4))
+    else:
+        n = clip.shape[0]
+        vscr = np.empty((n, 4))
+        vfix = np.empty((n, 2), np.int32)
+        vcode = np.empty(n, np.int32)
+        n_clip = K.vertex_kernel(clip, width, height, gx, gy, clipmask, vscr, vfix, vcode) if n else 0
     nf = faces.shape[0]
     cull = bool(cull_backfaces)
     if nf and n_clip:
