@@ -180,10 +180,10 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
     flags = int(np.bitwise_or.reduce(chunk_flags))
     if flags & 1:
         _raise_nonfinite(a)
-    n_main, n_faces, n_extra = int(row_v.sum()), int(row_f.sum()), int(row_x.sum())
+    # the row counts become their offsets, in place; the totals come with them
+    n_main, n_faces, n_extra = (exclusive_prefix_kernel(r.reshape(-1)) for r in (row_v, row_f, row_x))
     if n_faces == 0:
         return Mesh.empty()
-    row_v, row_f, row_x = (_exclusive_prefix(r) for r in (row_v, row_f, row_x))
     n_total = n_main + n_extra
     verts = np.empty((n_total, 3))
     normals = np.empty((n_total, 3))
@@ -205,9 +205,3 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
     if gradient is not None:
         normals = _unit_rows(gradient(verts), "gradient")
     return trusted_mesh(verts, faces, np.ascontiguousarray(normals))
-
-
-def _exclusive_prefix(counts: np.ndarray) -> np.ndarray:
-    """Exclusive prefix sum over the rows in row-major order, in place (returns ``counts``)."""
-    exclusive_prefix_kernel(counts.reshape(-1))
-    return counts

@@ -36,9 +36,10 @@ import numpy as np
 from .._numba import num_threads
 from .evaluate import evaluate, evaluate_blocks
 from ._mc_mesh import cancel_coincident_faces
-from ._mc_kernels import PARALLEL_MIN_NODES, count_kernel, count_serial_kernel, emit_kernel, emit_serial_kernel
+from ._mc_kernels import (PARALLEL_MIN_NODES, count_kernel, count_serial_kernel, emit_kernel, emit_serial_kernel,
+                          exclusive_prefix_kernel)
 from ._sparse_kernels import keep_faces_kernel, weld_keys_kernel
-from .marching_cubes import _exclusive_prefix, _raise_nonfinite
+from .marching_cubes import _raise_nonfinite
 
 __all__ = ["SparseStats", "sparse_marching_cubes"]
 
@@ -161,10 +162,11 @@ def _mesh_blocks(vals, offs, shape, B):
     fl = int(np.bitwise_or.reduce(flags))
     if fl & 1:
         _raise_nonfinite(vals)
-    n_main, n_faces, n_extra = int(rv.sum()), int(rf.sum()), int(rx.sum())
+    # the row counts become their offsets, in place; the totals come with them
+    n_main, n_faces, n_extra = (exclusive_prefix_kernel(r.reshape(-1)) for r in (rv, rf, rx))
     if n_faces == 0:
         return np.zeros((0, 3)), np.zeros((0, 3), np.int64)
-    voff, foff, xoff = (_exclusive_prefix(r) for r in (rv, rf, rx))
+    voff, foff, xoff = rv, rf, rx
     verts = np.empty((n_main + n_extra, 3))
     faces = np.empty((n_faces, 3), dtype=np.int64)
     codes = np.empty(n_main, dtype=np.int64)

@@ -289,6 +289,14 @@ def _scatter_faces(vertices, faces, weighting, out, lo, hi):
     return _scatter_angle(vertices, faces, out, lo, hi)
 
 
+@jit(inline="always")
+def _unit_row(sx, sy, sz):
+    """``(ok, x, y, z)``: the row divided by its length, kept as is (ok False) where that is 0 or NaN."""
+    r = math.sqrt(sx * sx + sy * sy + sz * sz)
+    ok = r > 0.0
+    return ok, (sx / r if ok else sx), (sy / r if ok else sy), (sz / r if ok else sz)
+
+
 @jit
 def _normalize_rows(out, valid, vertices):
     """Normalize the rows of ``out`` in place; ``valid`` False (row kept) where zero or NaN.
@@ -311,14 +319,7 @@ def _normalize_rows(out, valid, vertices):
     n_invalid = 0
     for v in range(valid.shape[0]):
         j = 3 * v
-        sx = o[j]
-        sy = o[j + 1]
-        sz = o[j + 2]
-        r = math.sqrt(sx * sx + sy * sy + sz * sz)
-        ok = r > 0.0
-        o[j] = sx / r if ok else sx
-        o[j + 1] = sy / r if ok else sy
-        o[j + 2] = sz / r if ok else sz
+        ok, o[j], o[j + 1], o[j + 2] = _unit_row(o[j], o[j + 1], o[j + 2])
         valid[v] = ok
         n_invalid += not ok
     if n_invalid == 0:
@@ -388,11 +389,7 @@ def vertex_normals_parallel_kernel(vertices, faces, weighting, out, partial, val
             sx += partial[k, v, 0]
             sy += partial[k, v, 1]
             sz += partial[k, v, 2]
-        r = math.sqrt(sx * sx + sy * sy + sz * sz)
-        ok = r > 0.0
-        out[v, 0] = sx / r if ok else sx
-        out[v, 1] = sy / r if ok else sy
-        out[v, 2] = sz / r if ok else sz
+        ok, out[v, 0], out[v, 1], out[v, 2] = _unit_row(sx, sy, sz)
         valid[v] = ok
         n_invalid += not ok
     if n_invalid == 0:

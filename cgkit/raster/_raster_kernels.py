@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._numba import jit, pjit, prange
-from ._setup_kernels import SUBPIXEL, SUBPIXEL_BITS, count_tiles, owned as _owned, pixel_range
+from ._setup_kernels import SUBPIXEL, SUBPIXEL_BITS, count_tiles, edge_functions, pixel_range
 
 
 @pjit
@@ -204,16 +204,7 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                 py1 = min(hi_y // SUBPIXEL, ty1)
                 if px0 > px1 or py0 > py1:
                     continue
-                # edge i is opposite vertex i: E_i = A_i X + B_i Y + C_i, >= 0 inside (CCW)
-                a0 = y1 - y2
-                b0_ = x2 - x1
-                a1 = y2 - y0
-                b1_ = x0 - x2
-                a2 = y0 - y1
-                b2_ = x1 - x0
-                c0 = -(a0 * x1 + b0_ * y1) - (0 if _owned(a0, b0_) else 1)
-                c1 = -(a1 * x2 + b1_ * y2) - (0 if _owned(a1, b1_) else 1)
-                c2 = -(a2 * x0 + b2_ * y0) - (0 if _owned(a2, b2_) else 1)
+                a0, b0_, c0, a1, b1_, c1, a2, b2_, c2 = edge_functions(x0, y0, x1, y1, x2, y2)
                 for s in range(ns):
                     e0s[s] = a0 * sox[s] + b0_ * soy[s]
                     e1s[s] = a1 * sox[s] + b1_ * soy[s]

@@ -209,10 +209,10 @@ FEW_SAMPLES = 8
 
 
 @jit(inline="always")
-def _covers_a_sample(x0, y0, x1, y1, x2, y2, px0, px1, py0, py1, sox, soy):
-    """Whether the counter-clockwise snapped triangle covers a sample of pixels
-    ``[px0, px1] x [py0, py1]``: the visibility pass's exact edge test, top-left rule
-    included (sample ``s`` of pixel (px, py) at ``(256 px + sox[s], 256 py + soy[s])``)."""
+def edge_functions(x0, y0, x1, y1, x2, y2):
+    """Edge i (opposite vertex i) of a counter-clockwise snapped triangle as
+    ``E_i = a_i X + b_i Y + c_i``, >= 0 on the samples the triangle covers: ``c_i``
+    is biased by -1 on the edges the top-left rule does not own (exact integers)."""
     a0 = y1 - y2
     b0 = x2 - x1
     a1 = y2 - y0
@@ -222,6 +222,15 @@ def _covers_a_sample(x0, y0, x1, y1, x2, y2, px0, px1, py0, py1, sox, soy):
     c0 = -(a0 * x1 + b0 * y1) - (0 if owned(a0, b0) else 1)
     c1 = -(a1 * x2 + b1 * y2) - (0 if owned(a1, b1) else 1)
     c2 = -(a2 * x0 + b2 * y0) - (0 if owned(a2, b2) else 1)
+    return a0, b0, c0, a1, b1, c1, a2, b2, c2
+
+
+@jit(inline="always")
+def _covers_a_sample(x0, y0, x1, y1, x2, y2, px0, px1, py0, py1, sox, soy):
+    """Whether the counter-clockwise snapped triangle covers a sample of pixels
+    ``[px0, px1] x [py0, py1]``: the visibility pass's exact edge test, top-left rule
+    included (sample ``s`` of pixel (px, py) at ``(256 px + sox[s], 256 py + soy[s])``)."""
+    a0, b0, c0, a1, b1, c1, a2, b2, c2 = edge_functions(x0, y0, x1, y1, x2, y2)
     for py in range(py0, py1 + 1):
         for px in range(px0, px1 + 1):
             for s in range(sox.shape[0]):
@@ -360,15 +369,28 @@ def _clip_face(f, faces, clip, planes, width, height, cull, gx, gy, write, t0, k
 
 @pjit
 def classify_kernel(faces, vcode, clipmask, need_clip):
-    """``need_clip[f] = 1`` for faces not trivially rejected that need clipping."""
+    """``need_clip[f] = 1`` for faces not trivially rejected that need clipping.
+
+    Returns the number of faces with an index outside ``[0, N)`` (read through
+    by nothing; they get ``need_clip = 0``, and the caller raises)."""
+    nv = np.uint64(vcode.shape[0])
+    bad = 0
     for f in prange(faces.shape[0]):
-        c0 = vcode[faces[f, 0]]
-        c1 = vcode[faces[f, 1]]
-        c2 = vcode[faces[f, 2]]
+        i0 = faces[f, 0]
+        i1 = faces[f, 1]
+        i2 = faces[f, 2]
+        if np.uint64(i0) >= nv or np.uint64(i1) >= nv or np.uint64(i2) >= nv:
+            need_clip[f] = 0
+            bad += 1
+            continue
+        c0 = vcode[i0]
+        c1 = vcode[i1]
+        c2 = vcode[i2]
         if (c0 & c1 & c2 & REJECT_MASK) == 0 and ((c0 | c1 | c2) & clipmask) != 0:
             need_clip[f] = 1
         else:
             need_clip[f] = 0
+    return bad
 
 
 @pjit

@@ -80,6 +80,13 @@ class VertexStage:
     n_bad: int
 
 
+def sample_arrays(qoff):
+    """``(sox, soy, (oxmin, oxmax, oymin, oymax))`` of quantized sample offsets ``((sx, sy), ...)``."""
+    sox = np.array([x for x, _ in qoff], np.int64)
+    soy = np.array([y for _, y in qoff], np.int64)
+    return sox, soy, (int(sox.min()), int(sox.max()), int(soy.min()), int(soy.max()))
+
+
 def _clipmask(clip_far):
     return K.NEAR | K.EPSW | K.GUARD_MASK | (K.FAR if clip_far else 0)
 
@@ -128,11 +135,10 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
         Clip against the far plane (z_ndc >= -1). Without it, fragments behind
         the far plane still fail the depth test against the clear depth 1.0.
     binning : tuple, optional
-        ``(tile_size, (oxmin, oxmax, oymin, oymax), nchunks, ((sx, sy), ...))``:
-        also run the binning count pass (fused into the setup pass) for tiles
-        of that size, the limits of the sample offsets and the offsets
-        themselves in 1/256 px; the visibility pass then only fills. Knowing
-        the samples, the pass also drops the triangles that cover none.
+        ``(tile_size, nchunks, ((sx, sy), ...))``: also run the binning count
+        pass (fused into the setup pass) for tiles of that size and the sample
+        offsets in 1/256 px; the visibility pass then only fills. Knowing the
+        samples, the pass also drops the triangles that cover none.
     stage : VertexStage, optional
         The vertex pass, already run by :func:`vertex_stage` with the same
         size and ``clip_far``; ``clip`` is then only needed (and may be None)
@@ -171,9 +177,9 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
     nf = faces.shape[0]
     cull = bool(cull_backfaces)
     if nf and n_clip:
-        as_faces("faces", faces, n)  # the clipping passes read through the indices: check first
         need = np.empty(nf, np.uint8)
-        K.classify_kernel(faces, vcode, clipmask, need)
+        if K.classify_kernel(faces, vcode, clipmask, need):  # an index out of range: nothing read through it
+            _raise_bad_faces(faces, n)
         clip_faces = np.flatnonzero(need).astype(np.int64)
     else:  # no vertex needs clipping, so no face does
         clip_faces = np.zeros(0, np.int64)
@@ -193,11 +199,10 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
     side_clip = np.empty((k, 3, 4))
     side_map = np.empty((k, 3, 3))
     if binning is not None:
-        ts, lims, nchunks, qoff = binning
+        ts, nchunks, qoff = binning
         ntx = -(-width // ts)
         bin_counts = np.zeros((nchunks, ntx * -(-height // ts)), np.int64)
-        sox = np.array([q[0] for q in qoff], np.int64)
-        soy = np.array([q[1] for q in qoff], np.int64)
+        sox, soy, lims = sample_arrays(qoff)
     else:
         ts, lims, ntx, nchunks = 1, (0, 0, 0, 0), 1, 1
         bin_counts = np.zeros((0, 0), np.int64)
@@ -208,8 +213,7 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
                       piece_off, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map,
                       ts, ntx, *lims, sox, soy, bin_counts, kept)
         if kept.min() < 0:  # the face pass found an index out of range
-            as_faces("faces", faces, n)
-            raise ValueError(f"`faces` holds an index outside [0, {n})")
+            _raise_bad_faces(faces, n)
     # draw order: each clipped face's pieces right after its marked slot
     if k:
         marks = np.flatnonzero(rec_face[:nf] <= -2)  # slot of clipped face i, in order of i
@@ -220,3 +224,9 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
     return Geometry(faces, vscr, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map, order,
                     clip_faces, piece_off, binning if binning is not None else None,
                     bin_counts if binning is not None else None, kept)
+
+
+def _raise_bad_faces(faces, n):
+    """Raise the validators' message for a face index outside ``[0, n)``."""
+    as_faces("faces", faces, n)
+    raise ValueError(f"`faces` holds an index outside [0, {n})")

@@ -23,6 +23,7 @@ import numpy as np
 from .._numba import num_threads
 from . import _raster_kernels as R
 from ._setup_kernels import SUBPIXEL
+from .setup import sample_arrays
 
 __all__ = ["tile_size_for", "visibility_pass", "painter_order", "coverage_counts"]
 
@@ -39,12 +40,6 @@ def chunks_for(n):
     return int(max(1, min(4 * num_threads(), n // 4096 + 1)))
 
 
-def sample_limits(offsets):
-    """``(oxmin, oxmax, oymin, oymax)`` of the sample offsets in 1/256 px."""
-    q = np.round(np.asarray(offsets) * SUBPIXEL).astype(np.int64)
-    return (int(q[:, 0].min()), int(q[:, 0].max()), int(q[:, 1].min()), int(q[:, 1].max()))
-
-
 def quantized_offsets(offsets):
     """The sample offsets in 1/256 px, ``((sx, sy), ...)`` (ints, hashable)."""
     q = np.round(np.asarray(offsets) * SUBPIXEL).astype(np.int64)
@@ -53,8 +48,7 @@ def quantized_offsets(offsets):
 
 def binning_for(n_faces, offsets, tile_size=None):
     """The ``binning`` argument of :func:`triangle_setup` matching :func:`visibility_pass`."""
-    return (tile_size or tile_size_for(offsets.shape[0]), sample_limits(offsets), chunks_for(n_faces),
-            quantized_offsets(offsets))
+    return (tile_size or tile_size_for(offsets.shape[0]), chunks_for(n_faces), quantized_offsets(offsets))
 
 
 def _balanced_order(costs, threads):
@@ -113,13 +107,12 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     ts = tile_size or tile_size_for(s)
     ntx, nty = -(-w // ts), -(-h // ts)
     ntiles = ntx * nty
-    sox = np.round(offsets[:, 0] * SUBPIXEL).astype(np.int64)
-    soy = np.round(offsets[:, 1] * SUBPIXEL).astype(np.int64)
+    qoff = quantized_offsets(offsets)
+    sox, soy, lims = sample_arrays(qoff)
     sfx = np.ascontiguousarray(offsets[:, 0], dtype=np.float64)
     sfy = np.ascontiguousarray(offsets[:, 1], dtype=np.float64)
-    lims = sample_limits(offsets)
     fused = (mode == "zbuffer" and order is geometry.order
-             and geometry.binning == (ts, lims, chunks_for(geometry.faces.shape[0]), quantized_offsets(offsets)))
+             and geometry.binning == (ts, chunks_for(geometry.faces.shape[0]), qoff))
     if fused:  # the count pass ran inside the setup pass
         counts = geometry.bin_counts
     else:
