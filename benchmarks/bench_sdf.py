@@ -4,8 +4,8 @@
    (fogleman/sdf's way, 64k-point chunks) on the same tree: trees of 3 and 30
    nodes, float32 and float64 points; throughput, ratio, peak extra memory.
    Target: fused >= 5x the numpy throughput, bounded memory.
-2. Sparse meshing of a CSG scene at 512^3 samples vs dense evaluation plus
-   marching cubes of the same grid. Targets: < 10% of the points evaluated,
+2. Sparse meshing of two CSG scenes (3 and 15 primitives) at 512^3 samples
+   vs dense evaluation plus marching cubes of the same grid. Targets: < 10% of the points evaluated,
    >= 5x faster.
 
 Run: ``python -m benchmarks.bench_sdf [--quick] [--only evaluation|sparse] [--out DIR]``.
@@ -91,30 +91,41 @@ def bench_evaluation(table, quick):
 
 
 def bench_sparse(table, quick):
+    """Both scenes on the same 512^3 grid of [-1, 1]^3.
+
+    The 5-node scene is cheap to evaluate (about 1.6 ns per point on 2
+    threads), so dense evaluation is less than half of the dense time and the
+    meshing, which both sides do for the same triangles, bounds the speedup.
+    The 30-node scene (15 placed primitives, the evaluation benchmark's tree)
+    costs about 50 ns per point: there evaluation dominates.
+    """
     n = 64 if quick else 512
-    s = scene()
     bounds = ((-1.0, -1.0, -1.0), (1.0, 1.0, 1.0))
     h = 2.0 / (n - 1)
-    shape, origin, sp = im.sampling_grid(s, bounds=bounds, spacing=h)
     # float32 samples keep the dense 512^3 grid at 512 MiB; --quick uses float64 (kernels the
-    # tests already compiled).
+    # tests already compiled) and only the small scene.
     dt = np.float64 if quick else np.float32
-    im.mesh_sdf(s, bounds=bounds, resolution=16, mode="sparse", dtype=dt)  # compile
+    scenes = [("3 primitives", scene())] + ([] if quick else [("15 primitives", tree(30))])
+    for name, s in scenes:
+        shape, origin, sp = im.sampling_grid(s, bounds=bounds, spacing=h)
+        im.mesh_sdf(s, bounds=bounds, resolution=16, mode="sparse", dtype=dt)  # compile
+        im.mesh_sdf(s, bounds=bounds, resolution=16, mode="dense", dtype=dt)
 
-    def dense():
-        v = im.evaluate_grid(s, shape, origin=origin, spacing=sp, dtype=dt)
-        return im.marching_cubes(v, spacing=sp, origin=origin)
+        def dense():
+            v = im.evaluate_grid(s, shape, origin=origin, spacing=sp, dtype=dt)
+            return im.marching_cubes(v, spacing=sp, origin=origin)
 
-    def sparse():
-        return im.mesh_sdf(s, bounds=bounds, spacing=h, mode="sparse", dtype=dt, return_stats=True)
+        def sparse():
+            return im.mesh_sdf(s, bounds=bounds, spacing=h, mode="sparse", dtype=dt, return_stats=True)
 
-    m_sparse, stats = sparse()
-    m_dense = dense()
-    res = compare({"sparse": sparse, "dense": dense}, repeats=3, warmup=0)
-    table.add(grid=f"{shape[0]}x{shape[1]}x{shape[2]}", nodes=s.n_nodes, faces=m_sparse.n_faces,
-              same_faces=m_sparse.n_faces == m_dense.n_faces and m_sparse.n_vertices == m_dense.n_vertices,
-              evaluated=f"{100 * stats.fraction:.1f}%", sparse=res["sparse"], dense=res["dense"],
-              speedup=res["dense"].median / res["sparse"].median)
+        m_sparse, stats = sparse()
+        m_dense = dense()
+        res = compare({"sparse": sparse, "dense": dense}, repeats=3, warmup=0)
+        table.add(scene=name, grid=f"{shape[0]}x{shape[1]}x{shape[2]}", nodes=s.n_nodes, faces=m_sparse.n_faces,
+                  same_faces=m_sparse.n_faces == m_dense.n_faces and m_sparse.n_vertices == m_dense.n_vertices,
+                  evaluated=f"{100 * stats.fraction:.1f}%", sparse=res["sparse"], dense=res["dense"],
+                  speedup=res["dense"].median / res["sparse"].median)
+        del m_sparse, m_dense
 
 
 def main(argv=None):
@@ -144,10 +155,11 @@ def _evaluation(quick, out):
 
 def _sparse(quick, out):
     sp = Table("sdf_sparse", "Sparse SDF meshing vs dense evaluation + marching cubes",
-               ["grid", "nodes", "faces", "same_faces", "evaluated", "sparse", "dense", "speedup"],
+               ["scene", "grid", "nodes", "faces", "same_faces", "evaluated", "sparse", "dense", "speedup"],
                notes="float32 samples. sparse = cull blocks by the Lipschitz bound, evaluate near the surface, "
                      "mesh, weld, SDF normals; dense = evaluate every grid point (fused) + marching_cubes. "
-                     "Targets: evaluated < 10%, speedup >= 5.")
+                     "Targets: evaluated < 10%, speedup >= 5. Both sides mesh the same triangles, so for a "
+                     "tree that is cheap to evaluate the meshing bounds the speedup.")
     bench_sparse(sp, quick)
     sp.write(out)
 

@@ -6,7 +6,8 @@ evaluated in float64 (float32 points are widened exactly, and the result is
 rounded once when stored), so ``sdf_eval_kernel`` has a single specialization
 and float32 output does not mix precisions inside the tree. Two parallel
 drivers loop over points or over blocks of a regular grid; the points driver
-also counts non-finite input coordinates in the same pass. The source depends
+also counts non-finite input coordinates in the same pass. A third places
+mesh vertices and takes their central-difference normals in one pass. The source depends
 only on the tree's structure, so trees that differ only in their parameters
 share a kernel. Each source is written once to a module file named by its hash
 (in ``$CGKIT_KERNEL_DIR``, default a per-user directory under the system temp
@@ -72,6 +73,34 @@ def sdf_grid_kernel(origin, spacing, offsets, c, out):
             for k in range(nz):
                 z = origin[2] + (offsets[b, 2] + k) * spacing[2]
                 out[b, i, j, k] = sdf_eval_kernel(x, y, z, c)
+
+
+@pjit
+def sdf_normals_kernel(verts, origin, spacing, h, c, pos, nrm):
+    # pos = origin + verts * spacing (the grid's vertex arithmetic) and the unit
+    # central-difference gradient there, (f(p + h e) - f(p - h e)) / (2 h),
+    # normalized; (0, 0, 1) where it vanishes or is not finite. One pass, no
+    # (6 N, 3) probe array: the same arithmetic as evaluate() on the probes.
+    h2 = 2.0 * h
+    for v in prange(verts.shape[0]):
+        x = origin[0] + verts[v, 0] * spacing[0]
+        y = origin[1] + verts[v, 1] * spacing[1]
+        z = origin[2] + verts[v, 2] * spacing[2]
+        pos[v, 0] = x
+        pos[v, 1] = y
+        pos[v, 2] = z
+        gx = (sdf_eval_kernel(x + h, y, z, c) - sdf_eval_kernel(x - h, y, z, c)) / h2
+        gy = (sdf_eval_kernel(x, y + h, z, c) - sdf_eval_kernel(x, y - h, z, c)) / h2
+        gz = (sdf_eval_kernel(x, y, z + h, c) - sdf_eval_kernel(x, y, z - h, c)) / h2
+        n = math.sqrt(gx * gx + gy * gy + gz * gz)
+        if n > 0.0:
+            nrm[v, 0] = gx / n
+            nrm[v, 1] = gy / n
+            nrm[v, 2] = gz / n
+        else:
+            nrm[v, 0] = 0.0
+            nrm[v, 1] = 0.0
+            nrm[v, 2] = 1.0
 '''
 
 _modules: dict[str, object] = {}

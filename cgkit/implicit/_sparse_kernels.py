@@ -1,10 +1,12 @@
-"""Kernels of sparse SDF meshing (see :mod:`cgkit.implicit.sparse`): weld keys and face filtering.
+"""Kernels of sparse SDF meshing (see :mod:`cgkit.implicit.sparse`): the two welds and face filtering.
 
 The blocks themselves are meshed by the marching-cubes kernels of
 :mod:`cgkit.implicit._mc_kernels`, one work item per block.
 """
 
 from __future__ import annotations
+
+import numpy as np
 
 from .._numba import jit, pjit, prange
 
@@ -33,17 +35,96 @@ def weld_keys_kernel(codes, verts, offs, vstart, n, shape, key, valid):
         valid[v] = verts[v, 0] <= shape[0] - 1 and verts[v, 1] <= shape[1] - 1 and verts[v, 2] <= shape[2] - 1
 
 
+@pjit
+def block_weld_kernel(codes, verts, offs, vstart, n, shape, block_map, remap, valid):
+    """Weld by block neighbours, without sorting: ``remap[v]`` is the id of v's owning copy.
+
+    For grids with no node exactly at the level (no node vertices; each
+    block's vertex codes then increase strictly). A crossed edge lies in every
+    block whose box holds it, and each of those blocks has a sign change, so
+    each was meshed and emitted the edge's vertex (same samples, same
+    arithmetic). The owning copy is the one farthest up: a copy on a block's
+    upper face (local index ``n - 1`` on an axis across the edge) defers to
+    the neighbour block above on that axis when there is one (it is then
+    found by binary search in that block's codes, at local index 0).
+    ``block_map[bi, bj, bk]`` is the meshed block at block coordinates (bi,
+    bj, bk) or -1. ``valid[v]``: the position lies on the grid. Returns the
+    number of on-grid copies whose owner was not found (0 unless the premise
+    fails; the caller then welds by sorting).
+    """
+    B = n - 1
+    gx, gy, gz = block_map.shape
+    n_main = codes.shape[0]
+    missing = 0
+    for b in prange(offs.shape[0]):
+        bi, bj, bk = offs[b, 0] // B, offs[b, 1] // B, offs[b, 2] // B
+        for v in range(vstart[b], vstart[b + 1]):
+            remap[v] = v
+            ok = verts[v, 0] <= shape[0] - 1 and verts[v, 1] <= shape[1] - 1 and verts[v, 2] <= shape[2] - 1
+            valid[v] = ok
+            if not ok:
+                continue
+            code = codes[v]
+            a = code & 3
+            c = code >> 2
+            li, lj, lk = c // (n * n), (c // n) % n, c % n
+            ui = a != 0 and li == B and bi + 1 < gx
+            uj = a != 1 and lj == B and bj + 1 < gy
+            uk = a != 2 and lk == B and bk + 1 < gz
+            if not (ui or uj or uk):
+                continue
+            t = block_map[bi + ui, bj + uj, bk + uk]
+            if t < 0:
+                missing += 1
+                continue
+            want = (((0 if ui else li) * n + (0 if uj else lj)) * n + (0 if uk else lk)) * 4 + a
+            lo, hi = vstart[t], vstart[t + 1]
+            while lo < hi:
+                mid = (lo + hi) >> 1
+                if codes[mid] < want:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            if lo < vstart[t + 1] and codes[lo] == want:
+                remap[v] = lo
+            else:
+                missing += 1
+    for v in prange(n_main, verts.shape[0]):
+        remap[v] = v
+        valid[v] = verts[v, 0] <= shape[0] - 1 and verts[v, 1] <= shape[1] - 1 and verts[v, 2] <= shape[2] - 1
+    return missing
+
+
 @jit
-def keep_faces_kernel(faces, valid, used):
-    """Compact ``faces`` in place to those with three valid vertices; mark their vertices
-    in ``used``. Returns the number kept."""
+def keep_remap_faces_kernel(faces, valid, remap, used):
+    """Compact ``faces`` in place to those with three valid vertices, each replaced by
+    ``remap`` of it; mark the remapped vertices in ``used``. Returns the number kept."""
     m = 0
     for f in range(faces.shape[0]):
         a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
         if valid[a] and valid[b] and valid[c]:
+            a, b, c = remap[a], remap[b], remap[c]
             faces[m, 0], faces[m, 1], faces[m, 2] = a, b, c
             used[a] = True
             used[b] = True
             used[c] = True
             m += 1
+    return m
+
+
+@jit
+def compact_vertices_kernel(used, faces, verts, out):
+    """Keep the used vertices in order: ``out`` gets their rows, ``faces`` (in place) their new ids.
+
+    Returns the number of vertices kept (the rows of ``out`` filled).
+    """
+    new = np.empty(used.shape[0], dtype=np.int64)
+    m = 0
+    for v in range(used.shape[0]):
+        new[v] = m
+        if used[v]:
+            out[m, 0], out[m, 1], out[m, 2] = verts[v, 0], verts[v, 1], verts[v, 2]
+            m += 1
+    for f in range(faces.shape[0]):
+        faces[f, 0], faces[f, 1], faces[f, 2] = new[faces[f, 0]], new[faces[f, 1]], new[faces[f, 2]]
     return m

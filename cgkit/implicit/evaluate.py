@@ -225,3 +225,46 @@ def normals(sdf, points, **kwargs):
     out = np.zeros_like(g)
     out[valid] = g[valid] / n[valid, None]
     return out, valid
+
+
+def grid_vertex_normals(sdf, verts, origin, spacing, step):
+    """World positions ``origin + verts * spacing`` of index-space mesh vertices and their unit normals.
+
+    The normals are those of :func:`gradient` with ``step`` (analytic where
+    the tree provides it, else central differences), normalized, and ``(0, 0,
+    1)`` where the gradient vanishes or is not finite. For a fusable tree without an analytic gradient, one
+    generated kernel places the vertices and differences the tree in a single
+    pass, with no probe array; it equals ``gradient`` plus the normalization
+    bit for bit (tested).
+
+    Parameters
+    ----------
+    sdf : SDF
+    verts : ndarray, shape (N, 3), float64
+        Index-space positions (``origin`` zeros and ``spacing`` ones for world
+        positions).
+    origin, spacing : ndarray, shape (3,), float64
+    step : float
+        Central-difference step h (``0.01 * min(grid spacing)`` for meshes).
+
+    Returns
+    -------
+    positions : ndarray, shape (N, 3), float64
+    normals : ndarray, shape (N, 3), float64
+    """
+    verts = np.ascontiguousarray(verts, dtype=np.float64)
+    origin = np.ascontiguousarray(origin, dtype=np.float64)
+    spacing = np.ascontiguousarray(spacing, dtype=np.float64)
+    h = float(step)
+    if sdf.is_fusable and len(verts) and sdf._grad(origin + verts[:1] * spacing) is None:
+        mod, consts = _codegen.fused(sdf)
+        pos = np.empty_like(verts)
+        nrm = np.empty_like(verts)
+        mod.sdf_normals_kernel(verts, origin, spacing, h, consts, pos, nrm)
+        return pos, nrm
+    pos = origin + verts * spacing
+    if len(pos) == 0:
+        return pos, np.zeros((0, 3))
+    g = gradient(sdf, pos, step=h)
+    n = np.linalg.norm(g, axis=1, keepdims=True)
+    return pos, np.where(n > 0, g / np.where(n > 0, n, 1.0), np.array([0.0, 0.0, 1.0]))

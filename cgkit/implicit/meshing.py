@@ -13,7 +13,7 @@ import numpy as np
 
 from .._validate import as_points, as_positive_int, as_scalar, check_choice
 from ..mesh.mesh import Mesh
-from .evaluate import _check_node, _dtype, evaluate, evaluate_grid, gradient
+from .evaluate import _check_node, _dtype, evaluate, evaluate_grid, gradient, grid_vertex_normals
 from ._mc_mesh import trusted_mesh
 from .marching_cubes import marching_cubes
 from .sparse import SparseStats, sparse_marching_cubes
@@ -121,20 +121,22 @@ def mesh_sdf(sdf, *, bounds=None, resolution=64, spacing=None, mode: str = "auto
         values = evaluate_grid(sdf, shape, origin=origin, spacing=sp, dtype=dt)
         m = marching_cubes(values, level=0.0, spacing=sp, origin=origin)
         stats = SparseStats(values.size, values.size, 1, 1)
-        verts, faces = np.asarray(m.vertices), np.asarray(m.faces)
+        # world positions already: place them with a zero origin and unit spacing
+        iverts, faces, org, scale = np.asarray(m.vertices), np.asarray(m.faces), np.zeros(3), np.ones(3)
+        del values
     else:
-        verts, faces, stats = sparse_marching_cubes(sdf, shape, origin, sp, block_size=B, dtype=dt)
-        verts = origin + verts * sp  # the dense path's own arithmetic: origin + (i + t) * spacing
+        # index-space positions; placed below with the dense path's own arithmetic,
+        # origin + (i + t) * spacing
+        iverts, faces, stats = sparse_marching_cubes(sdf, shape, origin, sp, block_size=B, dtype=dt)
+        org, scale = origin, sp
     if len(faces) == 0:
         mesh = Mesh.empty()
     else:
-        g = gradient(sdf, verts, spacing=sp)
-        n = np.linalg.norm(g, axis=1, keepdims=True)
-        nrm = np.where(n > 0, g / np.where(n > 0, n, 1.0), np.array([0.0, 0.0, 1.0]))
+        # normals from the SDF, with the step of gradient(..., spacing=sp)
+        verts, nrm = grid_vertex_normals(sdf, iverts, org, scale, 0.01 * float(sp.min()))
         # Valid by construction (finite float64 vertices, int64 faces indexing
         # them, unit normals): skip Mesh's validating copies.
-        mesh = trusted_mesh(np.ascontiguousarray(verts, dtype=np.float64),
-                            np.ascontiguousarray(faces, dtype=np.int64), np.ascontiguousarray(nrm))
+        mesh = trusted_mesh(verts, np.ascontiguousarray(faces, dtype=np.int64), nrm)
     return (mesh, stats) if return_stats else mesh
 
 

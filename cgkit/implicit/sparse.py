@@ -15,10 +15,15 @@ Pipeline (the dense result's grid, block by block):
    marching-cubes passes (the same parallel kernels as a dense call, with
    one work item per block; one prefix sum over all blocks gives every block
    its output offsets). Vertices are placed with the
-   dense path's own arithmetic, ``(offset + i) + t``, ``t = s0 / (s0 - s1)``,
-   and welded across blocks by their global edge or node; coincident
-   opposite faces (at-level layers) are cancelled after the weld, as the
-   dense call does.
+   dense path's own arithmetic, ``(offset + i) + t``, ``t = s0 / (s0 - s1)``.
+4. Weld. A vertex on a face shared by two blocks is emitted by both. When
+   no sample is exactly at the level, the copy on a block's upper face
+   finds its owner in the neighbour block above by binary search in that
+   block's (increasing) vertex codes: no sort. Otherwise (node vertices,
+   which a block emits or not depending on its own samples) all copies are
+   welded by sorting their global edge or node keys, and coincident
+   opposite faces (at-level layers) are cancelled after it, as the dense
+   call does.
 
 Every cell of the grid lies in exactly one block and marching cubes decides a
 cell from its 8 samples alone, so the result has exactly the dense mesh's
@@ -38,7 +43,7 @@ from .evaluate import evaluate, evaluate_blocks
 from ._mc_mesh import cancel_coincident_faces
 from ._mc_kernels import (PARALLEL_MIN_NODES, count_kernel, count_serial_kernel, emit_kernel, emit_serial_kernel,
                           exclusive_prefix_kernel)
-from ._sparse_kernels import keep_faces_kernel, weld_keys_kernel
+from ._sparse_kernels import block_weld_kernel, compact_vertices_kernel, keep_remap_faces_kernel, weld_keys_kernel
 from .marching_cubes import _raise_nonfinite
 
 __all__ = ["SparseStats", "sparse_marching_cubes"]
@@ -178,18 +183,51 @@ def _mesh_blocks(vals, offs, shape, B):
         emit_serial_kernel(vals, 0.0, np.ones(3), np.zeros(3), items, offs, *args)
     # Cells past the grid's end (blocks filled with copies of the last plane)
     # make only triangles with a vertex off the grid: those are dropped.
-    # Weld key of an edge or node vertex: its global code; extra (cell)
-    # vertices stay unique.
     # The row offsets run over the blocks in order: a block's first row offset
     # is where its vertices start.
     vstart = np.empty(nb + 1, dtype=np.int64)
     vstart[:nb] = voff.reshape(nb, -1)[:, 0]
     vstart[nb] = n_main
+    if not fl & 2:
+        welded = _weld_by_neighbours(verts, faces, codes, offs, vstart, n, shape, B)
+        if welded is not None:
+            return welded
+    return _weld_by_sorting(verts, faces, codes, offs, vstart, n, shape, fl)
+
+
+def _weld_by_neighbours(verts, faces, codes, offs, vstart, n, shape, B):
+    """The weld when no node is at the level: each copy finds its owner in a neighbour block.
+
+    Returns ``(verts, faces)``, or None if some copy found no owner (the
+    premise of ``block_weld_kernel`` failed; the caller then sorts).
+    """
+    nbg = -(-(shape - 1) // B)
+    block_map = np.full(tuple(nbg), -1, dtype=np.int64)
+    block_map[tuple((offs // B).T)] = np.arange(len(offs))
+    remap = np.empty(len(verts), dtype=np.int64)
+    valid = np.empty(len(verts), dtype=np.bool_)
+    if block_weld_kernel(codes, verts, offs, vstart, n, shape, block_map, remap, valid):
+        return None
+    used = np.zeros(len(verts), dtype=np.bool_)
+    faces = faces[:keep_remap_faces_kernel(faces, valid, remap, used)]
+    if len(faces) == 0:
+        return np.zeros((0, 3)), np.zeros((0, 3), np.int64)
+    out = np.empty((int(np.count_nonzero(used)), 3))
+    compact_vertices_kernel(used, faces, verts, out)
+    return out, faces
+
+
+def _weld_by_sorting(verts, faces, codes, offs, vstart, n, shape, fl):
+    """The general weld: copies of one vertex share a global key (edge or node code); sort by it.
+
+    Extra (cell) vertices stay unique. Coincident opposite faces from at-level
+    nodes (``fl & 2``) are cancelled after it.
+    """
     key = np.empty(len(verts), dtype=np.int64)
     valid = np.empty(len(verts), dtype=np.bool_)
     weld_keys_kernel(codes, verts, offs, vstart, n, shape, key, valid)
     used = np.zeros(len(verts), dtype=np.bool_)
-    faces = faces[:keep_faces_kernel(faces, valid, used)]
+    faces = faces[:keep_remap_faces_kernel(faces, valid, np.arange(len(verts)), used)]
     if len(faces) == 0:
         return np.zeros((0, 3)), np.zeros((0, 3), np.int64)
     ids = np.flatnonzero(used)

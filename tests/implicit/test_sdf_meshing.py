@@ -108,3 +108,72 @@ def test_occupancy_grid_matches_voxel_centres():
     c = -1 + 0.2 * (np.arange(10) + 0.5)
     X, Y, Z = np.meshgrid(c, c, c, indexing="ij")
     assert np.array_equal(occ, np.sqrt(X ** 2 + Y ** 2 + Z ** 2) <= 0.5)
+
+
+@pytest.mark.parametrize("res, block_size", [(40, 4), (23, 4), (17, 2), (31, 5), (29, 8)])
+def test_sparse_neighbour_weld_equals_the_sorting_weld(monkeypatch, res, block_size):
+    """Without nodes at the level, copies find their owner in the neighbour block (no sort).
+    The result equals the general sorting weld's and the dense mesh, also when blocks pass
+    the grid's end (padded) and for blocks of 2 cells."""
+    from cgkit.implicit import sparse
+    sdf = SCENE()
+    calls = []
+    fast = sparse._weld_by_neighbours
+
+    def spy(*a):
+        r = fast(*a)
+        calls.append(r is not None)
+        return r
+
+    # a box whose grid puts no node exactly on the surface (the default box does, on the box's faces)
+    kw = dict(bounds=((-0.93, -0.97, -0.91), (0.95, 0.99, 0.96)), resolution=res)
+    monkeypatch.setattr(sparse, "_weld_by_neighbours", spy)
+    m_fast = im.mesh_sdf(sdf, mode="sparse", block_size=block_size, **kw)
+    assert calls == [True]  # the fast path ran and found every owner
+    monkeypatch.setattr(sparse, "_weld_by_neighbours", lambda *a: None)
+    m_sort = im.mesh_sdf(sdf, mode="sparse", block_size=block_size, **kw)
+    dense = im.mesh_sdf(sdf, mode="dense", **kw)
+    assert m_fast.n_faces > 0 and _same_triangles(m_fast, m_sort) and _same_triangles(m_fast, dense)
+    # every vertex is used, and none twice (a missed weld would leave a coincident copy)
+    f = np.asarray(m_fast.faces)
+    assert np.array_equal(np.unique(f), np.arange(m_fast.n_vertices))
+    assert len(np.unique(np.asarray(m_fast.vertices), axis=0)) == m_fast.n_vertices
+
+
+def test_sparse_weld_sorts_when_nodes_lie_on_the_level(monkeypatch):
+    """A sphere of radius 0.5 on a grid of spacing 0.1 has nodes exactly on it: node vertices,
+    so the neighbour weld's premise fails and the sorting weld runs."""
+    from cgkit.implicit import sparse
+    calls = []
+    monkeypatch.setattr(sparse, "_weld_by_neighbours", lambda *a: calls.append(1))
+    kw = dict(bounds=((-1, -1, -1), (1, 1, 1)), resolution=20)
+    m = im.mesh_sdf(im.sphere(0.5), mode="sparse", block_size=4, **kw)
+    assert calls == [] and _same_triangles(m, im.mesh_sdf(im.sphere(0.5), mode="dense", **kw))
+
+
+@pytest.mark.parametrize("make", [SCENE, lambda: im.sphere(0.6), lambda: im.box(0.4) & im.sphere(0.55)])
+def test_grid_vertex_normals_equal_gradient_then_normalize(make):
+    """The fused place-and-difference kernel equals gradient(step) and the normalization bit
+    for bit; analytic trees (the sphere) keep their analytic gradient."""
+    from cgkit.implicit.evaluate import grid_vertex_normals
+    sdf = make()
+    rng = np.random.default_rng(3)
+    iv = rng.uniform(0, 40, (500, 3))
+    iv[:5] = 20.0  # the box's centre for the last tree: a vanishing difference
+    origin, sp = np.array([-1.0, -1.0, -1.0]), np.full(3, 0.05)
+    pos, nrm = grid_vertex_normals(sdf, iv, origin, sp, 5e-4)
+    ref_pos = origin + iv * sp
+    g = im.gradient(sdf, ref_pos, step=5e-4)
+    n = np.linalg.norm(g, axis=1, keepdims=True)
+    ref = np.where(n > 0, g / np.where(n > 0, n, 1.0), np.array([0.0, 0.0, 1.0]))
+    assert np.array_equal(pos, ref_pos) and np.array_equal(nrm, ref)
+    assert np.all(np.isfinite(nrm)) and np.allclose(np.linalg.norm(nrm, axis=1), 1.0)
+
+
+def test_grid_vertex_normals_fall_back_where_the_difference_vanishes():
+    from cgkit.implicit.evaluate import grid_vertex_normals
+    sdf = im.box(0.4) | im.box(0.3)  # no analytic gradient; symmetric about the origin
+    pos, nrm = grid_vertex_normals(sdf, np.zeros((2, 3)), np.zeros(3), np.ones(3), 1e-3)
+    assert np.array_equal(nrm, [[0.0, 0.0, 1.0]] * 2)
+    pos, nrm = grid_vertex_normals(sdf, np.zeros((0, 3)), np.zeros(3), np.ones(3), 1e-3)
+    assert pos.shape == nrm.shape == (0, 3)
