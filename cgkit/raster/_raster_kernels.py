@@ -138,6 +138,10 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
     """
     ns = sox.shape[0]
     ntiles = tile_order.shape[0]
+    # flat views, made once: row y of the framebuffer starts at y * stride
+    dflat = depth_buf.reshape(-1)
+    iflat = id_buf.reshape(-1)
+    stride = depth_buf.shape[1] * ns
     for j in prange(ntiles):
         tile = tile_order[j]
         b0 = tile_start[tile]
@@ -153,11 +157,10 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
         row_len = tw * ns
         if b0 == b1:
             for yy in range(th):
-                drow = depth_buf[ty0 + yy].reshape(-1)
-                irow = id_buf[ty0 + yy].reshape(-1)
-                for k in range(tx0 * ns, tx0 * ns + row_len):
-                    drow[k] = 1.0
-                    irow[k] = -1
+                o = (ty0 + yy) * stride + tx0 * ns
+                for k in range(o, o + row_len):
+                    dflat[k] = 1.0
+                    iflat[k] = -1
             continue
         zb = np.empty(tw * th * ns, np.float32)
         ib = np.empty(tw * th * ns, np.int32)
@@ -166,11 +169,10 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
             ib[:] = -1
         else:
             for yy in range(th):
-                drow = depth_buf[ty0 + yy].reshape(-1)
-                irow = id_buf[ty0 + yy].reshape(-1)
+                o = (ty0 + yy) * stride + tx0 * ns
                 for k in range(row_len):
-                    zb[yy * row_len + k] = drow[tx0 * ns + k]
-                    ib[yy * row_len + k] = irow[tx0 * ns + k]
+                    zb[yy * row_len + k] = dflat[o + k]
+                    ib[yy * row_len + k] = iflat[o + k]
         e0s = np.empty(ns, np.int64)
         e1s = np.empty(ns, np.int64)
         e2s = np.empty(ns, np.int64)
@@ -275,8 +277,7 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                         r1 += step1
                         r2 += step2
         for yy in range(th):  # tile rows back into the framebuffer rows (contiguous copies)
-            drow = depth_buf[ty0 + yy].reshape(-1)
-            irow = id_buf[ty0 + yy].reshape(-1)
+            o = (ty0 + yy) * stride + tx0 * ns
             for k in range(row_len):
-                drow[tx0 * ns + k] = zb[yy * row_len + k]
-                irow[tx0 * ns + k] = ib[yy * row_len + k]
+                dflat[o + k] = zb[yy * row_len + k]
+                iflat[o + k] = ib[yy * row_len + k]
