@@ -12,6 +12,10 @@ Pieces:
   that must not share a process with others (OpenGL contexts, see PITFALLS.md).
 * :func:`compare` runs candidates interleaved, ``repeats`` rounds after
   ``warmup`` untimed rounds, and returns a :class:`Timing` per candidate.
+  Every timed call runs with Python's cyclic garbage collector paused, as
+  ``timeit`` does: a collection that happens to fall inside one call (a full
+  one takes tens of milliseconds in a process holding numba's compiled
+  objects) is noise, not the cost of the measured work.
 * :func:`peak_extra_memory` runs a setup and a measured call in a fresh process
   and reports the peak resident memory the call added (VmHWM after a reset).
 * :class:`Table` collects rows and writes ``benchmarks/results/<name>.md`` and
@@ -22,6 +26,7 @@ from __future__ import annotations
 
 import dataclasses
 import ctypes
+import gc
 import importlib
 import json
 import multiprocessing as mp
@@ -80,9 +85,20 @@ class Local:
         self.fn = fn
 
     def once(self) -> float:
+        return _timed_call(self.fn)
+
+
+def _timed_call(fn) -> float:
+    """Seconds one call of ``fn`` takes, with the cyclic garbage collector paused."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
         t0 = time.perf_counter()
-        self.fn()
+        fn()
         return time.perf_counter() - t0
+    finally:
+        if was_enabled:
+            gc.enable()
 
 
 def _worker(conn, extra_path):
@@ -103,10 +119,7 @@ def _worker(conn, extra_path):
                 conn.send(("ok", None))
             elif op == "time":
                 _, key = msg
-                fn = cases[key]
-                t0 = time.perf_counter()
-                fn()
-                conn.send(("ok", time.perf_counter() - t0))
+                conn.send(("ok", _timed_call(cases[key])))
             elif op == "call":
                 _, key = msg
                 conn.send(("ok", cases[key]()))
