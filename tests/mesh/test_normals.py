@@ -350,7 +350,8 @@ def _numpy_vertex_normals(v, f, weighting):
                       ang(p[:, 0] - p[:, 2], p[:, 1] - p[:, 2])], axis=1)
     acc = np.stack([np.bincount(f.ravel(), weights=(w[:, :, None] * unit[:, None, :])[..., k].ravel(),
                                 minlength=len(v)) for k in range(3)], axis=1)
-    return acc / np.linalg.norm(acc, axis=1, keepdims=True)
+    n = np.linalg.norm(acc, axis=1, keepdims=True)
+    return np.divide(acc, n, out=np.zeros_like(acc), where=n > 0)  # zero for vertices no face uses
 
 
 @pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
