@@ -93,7 +93,7 @@ def sdf_normals_kernel(verts, origin, spacing, h, c, pos, nrm):
         gy = (sdf_eval_kernel(x, y + h, z, c) - sdf_eval_kernel(x, y - h, z, c)) / h2
         gz = (sdf_eval_kernel(x, y, z + h, c) - sdf_eval_kernel(x, y, z - h, c)) / h2
         n = math.sqrt(gx * gx + gy * gy + gz * gz)
-        if n > 0.0:
+        if n > 0.0 and n < math.inf:
             nrm[v, 0] = gx / n
             nrm[v, 1] = gy / n
             nrm[v, 2] = gz / n

@@ -49,8 +49,8 @@ def block_weld_kernel(codes, verts, offs, vstart, n, shape, block_map, remap, va
     found by binary search in that block's codes, at local index 0).
     ``block_map[bi, bj, bk]`` is the meshed block at block coordinates (bi,
     bj, bk) or -1. ``valid[v]``: the position lies on the grid. Returns the
-    number of on-grid copies whose owner was not found (0 unless the premise
-    fails; the caller then welds by sorting).
+    number of on-grid copies whose owner was not found: 0 unless a block the
+    surface crosses was culled (the caller raises).
     """
     B = n - 1
     gx, gy, gz = block_map.shape

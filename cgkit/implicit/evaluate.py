@@ -267,4 +267,5 @@ def grid_vertex_normals(sdf, verts, origin, spacing, step):
         return pos, np.zeros((0, 3))
     g = gradient(sdf, pos, step=h)
     n = np.linalg.norm(g, axis=1, keepdims=True)
-    return pos, np.where(n > 0, g / np.where(n > 0, n, 1.0), np.array([0.0, 0.0, 1.0]))
+    ok = (n > 0) & (n < np.inf)
+    return pos, np.where(ok, g / np.where(ok, n, 1.0), np.array([0.0, 0.0, 1.0]))

@@ -19,7 +19,9 @@ Pipeline (the dense result's grid, block by block):
 4. Weld. A vertex on a face shared by two blocks is emitted by both. When
    no sample is exactly at the level, the copy on a block's upper face
    finds its owner in the neighbour block above by binary search in that
-   block's (increasing) vertex codes: no sort. Otherwise (node vertices,
+   block's (increasing) vertex codes: no sort. A copy without an owner means
+   the cull dropped a block the surface crosses (a Lipschitz bound that does
+   not hold): that raises instead of returning a mesh with a hole. Otherwise (node vertices,
    which a block emits or not depending on its own samples) all copies are
    welded by sorting their global edge or node keys, and coincident
    opposite faces (at-level layers) are cancelled after it, as the dense
@@ -74,8 +76,13 @@ class SparseStats:
         return self.evaluated_points / self.dense_points if self.dense_points else 0.0
 
 
-def _cull(sdf, shape, origin, spacing, B, dtype):
-    """Offsets (M, 3) of the blocks that may carry surface, and the number of probes."""
+def _cull(sdf, shape, origin, spacing, B):
+    """Offsets (M, 3) of the blocks that may carry surface, and the number of probes.
+
+    The probes are evaluated in float64 whatever the samples' dtype: float32
+    probe points and values (relative error ~6e-8) would exceed the margin of
+    the test below and cull blocks the surface crosses.
+    """
     cells = np.array(shape) - 1
     nb = -(-cells // B)
     m = max(0, int(math.ceil(math.log2(max(1, nb.max())))) - 2)
@@ -88,7 +95,7 @@ def _cull(sdf, shape, origin, spacing, B, dtype):
         ext = np.minimum(size, cells - offs)
         centre = origin + (offs + 0.5 * ext) * spacing
         r = 0.5 * np.linalg.norm(ext * spacing, axis=1)
-        f = evaluate(sdf, centre, dtype=dtype).astype(np.float64)
+        f = evaluate(sdf, centre, dtype=np.float64)
         probes += len(offs)
         # The relative margin covers rounding in f and in r.
         keep = np.abs(f) <= L * r * (1.0 + 1e-9) + 1e-12 * (1.0 + np.abs(f))
@@ -117,7 +124,7 @@ def sparse_marching_cubes(sdf, shape, origin, spacing, *, block_size=8, dtype=np
     dense = int(np.prod(shape))
     if np.any(shape < 2):
         return np.zeros((0, 3)), np.zeros((0, 3), np.int64), SparseStats(0, dense, 0, 0)
-    offs, probes = _cull(sdf, shape, origin, spacing, B, dtype)
+    offs, probes = _cull(sdf, shape, origin, spacing, B)
     vals = evaluate_blocks(sdf, offs, (B + 1,) * 3, origin=origin, spacing=spacing, dtype=dtype)
     evaluated = probes + vals.size
     cells = shape - 1
@@ -189,25 +196,33 @@ def _mesh_blocks(vals, offs, shape, B):
     vstart[:nb] = voff.reshape(nb, -1)[:, 0]
     vstart[nb] = n_main
     if not fl & 2:
-        welded = _weld_by_neighbours(verts, faces, codes, offs, vstart, n, shape, B)
-        if welded is not None:
-            return welded
+        return _weld_by_neighbours(verts, faces, codes, offs, vstart, n, shape, B)
     return _weld_by_sorting(verts, faces, codes, offs, vstart, n, shape, fl)
 
 
 def _weld_by_neighbours(verts, faces, codes, offs, vstart, n, shape, B):
     """The weld when no node is at the level: each copy finds its owner in a neighbour block.
 
-    Returns ``(verts, faces)``, or None if some copy found no owner (the
-    premise of ``block_weld_kernel`` failed; the caller then sorts).
+    Returns ``(verts, faces)``.
+
+    Raises
+    ------
+    RuntimeError
+        If a copy on a block face has no owner: the block beyond it was culled
+        although the surface crosses it, i.e. the tree's Lipschitz bound is
+        smaller than the function's actual rate of change. The mesh would have
+        a hole there, so none is returned.
     """
     nbg = -(-(shape - 1) // B)
-    block_map = np.full(tuple(nbg), -1, dtype=np.int64)
-    block_map[tuple((offs // B).T)] = np.arange(len(offs))
+    block_map = np.full(tuple(nbg), -1, dtype=np.int32)
+    block_map[tuple((offs // B).T)] = np.arange(len(offs), dtype=np.int32)
     remap = np.empty(len(verts), dtype=np.int64)
     valid = np.empty(len(verts), dtype=np.bool_)
-    if block_weld_kernel(codes, verts, offs, vstart, n, shape, block_map, remap, valid):
-        return None
+    missing = block_weld_kernel(codes, verts, offs, vstart, n, shape, block_map, remap, valid)
+    if missing:
+        raise RuntimeError(f"sparse meshing culled a block the surface crosses ({missing} vertices on its faces "
+                           "have no owner): the SDF's Lipschitz bound is too small for its values; "
+                           "mesh with mode='dense'")
     used = np.zeros(len(verts), dtype=np.bool_)
     faces = faces[:keep_remap_faces_kernel(faces, valid, remap, used)]
     if len(faces) == 0:

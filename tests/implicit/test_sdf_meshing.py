@@ -129,8 +129,10 @@ def test_sparse_neighbour_weld_equals_the_sorting_weld(monkeypatch, res, block_s
     kw = dict(bounds=((-0.93, -0.97, -0.91), (0.95, 0.99, 0.96)), resolution=res)
     monkeypatch.setattr(sparse, "_weld_by_neighbours", spy)
     m_fast = im.mesh_sdf(sdf, mode="sparse", block_size=block_size, **kw)
-    assert calls == [True]  # the fast path ran and found every owner
-    monkeypatch.setattr(sparse, "_weld_by_neighbours", lambda *a: None)
+    assert calls == [True]  # the fast path ran
+    monkeypatch.setattr(sparse, "_weld_by_neighbours",
+                        lambda v, f, codes, offs, vstart, n, shape, B: sparse._weld_by_sorting(v, f, codes, offs, vstart,
+                                                                                               n, shape, 0))
     m_sort = im.mesh_sdf(sdf, mode="sparse", block_size=block_size, **kw)
     dense = im.mesh_sdf(sdf, mode="dense", **kw)
     assert m_fast.n_faces > 0 and _same_triangles(m_fast, m_sort) and _same_triangles(m_fast, dense)
@@ -165,7 +167,8 @@ def test_grid_vertex_normals_equal_gradient_then_normalize(make):
     ref_pos = origin + iv * sp
     g = im.gradient(sdf, ref_pos, step=5e-4)
     n = np.linalg.norm(g, axis=1, keepdims=True)
-    ref = np.where(n > 0, g / np.where(n > 0, n, 1.0), np.array([0.0, 0.0, 1.0]))
+    ok = (n > 0) & np.isfinite(n)
+    ref = np.where(ok, g / np.where(ok, n, 1.0), np.array([0.0, 0.0, 1.0]))
     assert np.array_equal(pos, ref_pos) and np.array_equal(nrm, ref)
     assert np.all(np.isfinite(nrm)) and np.allclose(np.linalg.norm(nrm, axis=1), 1.0)
 
@@ -177,3 +180,37 @@ def test_grid_vertex_normals_fall_back_where_the_difference_vanishes():
     assert np.array_equal(nrm, [[0.0, 0.0, 1.0]] * 2)
     pos, nrm = grid_vertex_normals(sdf, np.zeros((0, 3)), np.zeros(3), np.ones(3), 1e-3)
     assert pos.shape == nrm.shape == (0, 3)
+
+
+def test_sparse_float32_culls_with_float64_probes():
+    """A sphere whose surface grazes a block corner by 1e-9: float32 probe points and values
+    (error ~6e-8) culled that block and left a hole; the probes are float64 now."""
+    bounds = ((-0.913, -0.877, -0.951), (0.9, 0.93, 0.94))
+    shape, o, h = im.sampling_grid(im.sphere(1.0), bounds=bounds, resolution=40)
+    offs = np.array([16, 4, 4])
+    p0, c = o + offs * h, o + (offs + 2.0) * h  # a corner of block (16, 4, 4) of size 4, and its centre
+    u = (p0 - c) / np.linalg.norm(p0 - c)
+    sdf = im.sphere(0.3, center=p0 + (0.3 - 1e-9) * u)
+    kw = dict(bounds=bounds, resolution=40, dtype=np.float32)
+    dense = im.mesh_sdf(sdf, mode="dense", **kw)
+    sparse = im.mesh_sdf(sdf, mode="sparse", block_size=4, **kw)
+    assert dense.n_faces > 0 and _same_triangles(dense, sparse)
+
+
+def test_sparse_refuses_to_return_a_mesh_with_a_hole(monkeypatch):
+    """Blocks the surface crosses but the cull dropped (a Lipschitz bound that does not hold)
+    leave copies on the faces of the blocks below them without owner: an error, not a mesh
+    with a hole. (A dropped block whose lower faces the surface does not cross goes
+    unnoticed: the check is a safety net, the bound is what guarantees the result.)"""
+    from cgkit.implicit import sparse
+    cull = sparse._cull
+
+    def lossy_cull(*a):
+        offs, probes = cull(*a)
+        mid = np.sort(np.unique(offs[:, 0]))[len(np.unique(offs[:, 0])) // 2]
+        return offs[offs[:, 0] != mid], probes  # drop the slab of blocks through the middle of the scene
+
+    monkeypatch.setattr(sparse, "_cull", lossy_cull)
+    kw = dict(bounds=((-0.93, -0.97, -0.91), (0.95, 0.99, 0.96)), resolution=24)
+    with pytest.raises(RuntimeError, match="Lipschitz"):
+        im.mesh_sdf(SCENE(), mode="sparse", block_size=4, **kw)
