@@ -130,7 +130,7 @@ def program_fragments_kernel(kind, params, normals, positions, faces, face, bary
 _CACHE = 31
 
 
-@jit
+@jit(inline="always")
 def _load_record(t, kind, rec_face, rec_map, faces, vscr, normals, positions, cache):
     """Fill ``cache`` for record ``t``; True if its fragments can take the fast path
     (an unclipped record with non-zero unsnapped area)."""
