@@ -93,11 +93,11 @@ def bench_evaluation(table, quick):
 def bench_sparse(table, quick):
     """Both scenes on the same 512^3 grid of [-1, 1]^3.
 
-    The 5-node scene is cheap to evaluate (about 1.6 ns per point on 2
-    threads), so dense evaluation is less than half of the dense time and the
-    meshing, which both sides do for the same triangles, bounds the speedup.
-    The 30-node scene (15 placed primitives, the evaluation benchmark's tree)
-    costs about 50 ns per point: there evaluation dominates.
+    The 3-primitive scene (5 nodes) is cheap to evaluate (about 1.6 ns per
+    point on 2 threads), so dense evaluation is less than half of the dense
+    time and the meshing, which both sides do for the same triangles, bounds
+    the speedup. The 15-primitive scene (the evaluation benchmark's 30-node
+    tree) costs about 50 ns per point: there evaluation dominates.
     """
     n = 64 if quick else 512
     bounds = ((-1.0, -1.0, -1.0), (1.0, 1.0, 1.0))

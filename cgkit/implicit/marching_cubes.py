@@ -159,8 +159,25 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
         check_choice("refine", refine, _REFINE)
         if function is None:
             raise ValueError("`function` is required when `refine` is given")
-    if a.size == 0:
+    verts, faces, normals = _extract(a, lev, sp, org, function=function, gradient=gradient, refine=refine,
+                                     grid_normals=gradient is None)
+    if verts is None:
         return Mesh.empty()
+    if gradient is not None:
+        normals = _unit_rows(gradient(verts), "gradient")
+    return trusted_mesh(verts, faces, np.ascontiguousarray(normals))
+
+
+def _extract(a, lev, sp, org, *, function=None, gradient=None, refine=None, grid_normals=True):
+    """The passes of :func:`marching_cubes` on validated input: ``(verts, faces, normals)``.
+
+    ``normals`` are the grid-gradient normals, computed only with
+    ``grid_normals`` (else a placeholder: a caller that takes its normals
+    elsewhere skips that work in the emitting pass); all three are None when
+    there is no triangle.
+    """
+    if a.size == 0:
+        return None, None, None
 
     nx, ny = a.shape[:2]
     row_v = np.zeros((nx, ny), dtype=np.int64)
@@ -183,25 +200,24 @@ def marching_cubes(values, *, level=0.0, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0
     # the row counts become their offsets, in place; the totals come with them
     n_main, n_faces, n_extra = (exclusive_prefix_kernel(r.reshape(-1)) for r in (row_v, row_f, row_x))
     if n_faces == 0:
-        return Mesh.empty()
+        return None, None, None
     n_total = n_main + n_extra
     verts = np.empty((n_total, 3))
-    normals = np.empty((n_total, 3))
+    normals = np.empty((n_total if grid_normals else 1, 3))
     faces = np.empty((n_faces, 3), dtype=np.int64)
     codes = np.empty(n_main if refine is not None else 1, dtype=np.int64)
     # A small grid with a dense surface (a gyroid) still has enough emitting work
     # to be worth the thread pool: decide on the counted faces, not the nodes.
     if parallel or (n_faces >= PARALLEL_MIN_FACES and num_threads() > 1 and nx > 1):
         emit_kernel(a[None], lev, sp, org, items, n_chunks, np.zeros((1, 3), dtype=np.int64), row_v[None],
-                    row_f[None], row_x[None], n_main, verts, normals, faces, codes, refine is not None, True)
+                    row_f[None], row_x[None], n_main, verts, normals, faces, codes, refine is not None,
+                    grid_normals)
     else:
         emit_serial_kernel(a[None], lev, sp, org, items, np.zeros((1, 3), dtype=np.int64), row_v[None],
                            row_f[None], row_x[None], n_main, verts, normals, faces, codes, refine is not None,
-                           True)
+                           grid_normals)
     if flags & 2:
         faces = cancel_coincident_faces(faces)
     if refine is not None:
         refine_crossings(a, lev, sp, org, codes, verts[:n_main], function, gradient, refine)
-    if gradient is not None:
-        normals = _unit_rows(gradient(verts), "gradient")
-    return trusted_mesh(verts, faces, np.ascontiguousarray(normals))
+    return verts, faces, normals

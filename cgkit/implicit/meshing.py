@@ -15,7 +15,7 @@ from .._validate import as_points, as_positive_int, as_scalar, check_choice
 from ..mesh.mesh import Mesh
 from .evaluate import _check_node, _dtype, evaluate, evaluate_grid, gradient, grid_vertex_normals
 from ._mc_mesh import trusted_mesh
-from .marching_cubes import marching_cubes
+from .marching_cubes import _extract
 from .sparse import SparseStats, sparse_marching_cubes
 
 __all__ = ["sampling_grid", "mesh_sdf", "sdf_to_points", "occupancy_grid", "SparseStats"]
@@ -119,10 +119,13 @@ def mesh_sdf(sdf, *, bounds=None, resolution=64, spacing=None, mode: str = "auto
         raise ValueError("`mode`='sparse' needs a finite Lipschitz bound; this tree has none (use mode='dense')")
     if mode == "dense" or (mode == "auto" and not finite):
         values = evaluate_grid(sdf, shape, origin=origin, spacing=sp, dtype=dt)
-        m = marching_cubes(values, level=0.0, spacing=sp, origin=origin)
         stats = SparseStats(values.size, values.size, 1, 1)
-        # world positions already: place them with a zero origin and unit spacing
-        iverts, faces, org, scale = np.asarray(m.vertices), np.asarray(m.faces), np.zeros(3), np.ones(3)
+        # marching cubes without its grid normals (the SDF gives them below); world
+        # positions already: placed with a zero origin and unit spacing
+        iverts, faces, _ = _extract(values, 0.0, sp, origin, grid_normals=False)
+        if iverts is None:
+            iverts, faces = np.zeros((0, 3)), np.zeros((0, 3), np.int64)
+        org, scale = np.zeros(3), np.ones(3)
         del values
     else:
         # index-space positions; placed below with the dense path's own arithmetic,

@@ -214,3 +214,17 @@ def test_sparse_refuses_to_return_a_mesh_with_a_hole(monkeypatch):
     kw = dict(bounds=((-0.93, -0.97, -0.91), (0.95, 0.99, 0.96)), resolution=24)
     with pytest.raises(RuntimeError, match="Lipschitz"):
         im.mesh_sdf(SCENE(), mode="sparse", block_size=4, **kw)
+
+
+def test_marching_cubes_without_grid_normals_gives_the_same_mesh():
+    """mesh_sdf's dense path skips the grid normals it would replace by SDF normals: the
+    vertices and faces are those of the full pass."""
+    from cgkit.implicit.marching_cubes import _extract
+    shape, o, h = im.sampling_grid(SCENE(), resolution=30)
+    v = im.evaluate_grid(SCENE(), shape, origin=o, spacing=h)
+    full = _extract(v, 0.0, h, o, grid_normals=True)
+    lean = _extract(v, 0.0, h, o, grid_normals=False)
+    assert np.array_equal(full[0], lean[0]) and np.array_equal(full[1], lean[1])
+    assert full[2].shape == full[0].shape and lean[2].shape == (1, 3)
+    m = im.marching_cubes(v, spacing=h, origin=o)
+    assert np.array_equal(np.asarray(m.vertices), full[0]) and np.array_equal(np.asarray(m.normals), full[2])
