@@ -19,7 +19,7 @@ from ._setup_kernels import SUBPIXEL, SUBPIXEL_BITS, count_tiles, edge_functions
 
 
 @pjit
-def bin_count_kernel(rec_face, rec_xy, order, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts):
+def bin_count_kernel(rec_face, rec_xy, order, width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, counts):
     """``counts[c, tile]``: how many triangles of chunk ``c`` touch each tile (empty slots skipped)."""
     nchunks = counts.shape[0]
     n = order.shape[0]
@@ -27,24 +27,24 @@ def bin_count_kernel(rec_face, rec_xy, order, width, height, ts, ntx, oxmin, oxm
         for i in range(c * n // nchunks, (c + 1) * n // nchunks):
             t = order[i]
             if rec_face[t] >= 0:
-                count_tiles(rec_xy, np.int64(t), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
+                count_tiles(rec_xy, np.int64(t), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, counts, c)
 
 
 @jit(inline="always")
-def _fill_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c):
+def _fill_tiles(rec_xy, t, width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c):
     """Append record ``t`` to the bins of the tiles it touches, at ``pos[c, tile]``."""
     px0, px1, py0, py1 = pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
     if px0 > px1 or py0 > py1:
         return
-    for ty in range(py0 // ts, py1 // ts + 1):
-        for tx in range(px0 // ts, px1 // ts + 1):
+    for ty in range(py0 // tsy, py1 // tsy + 1):
+        for tx in range(px0 // tsx, px1 // tsx + 1):
             k = ty * ntx + tx
             bins[pos[c, k]] = t
             pos[c, k] += 1
 
 
 @pjit
-def bin_fill_kernel(rec_face, rec_xy, order, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins):
+def bin_fill_kernel(rec_face, rec_xy, order, width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, pos, bins):
     """Write triangle indices into ``bins`` at the positions ``pos[c, tile]`` (advanced in place)."""
     nchunks = pos.shape[0]
     n = order.shape[0]
@@ -52,11 +52,11 @@ def bin_fill_kernel(rec_face, rec_xy, order, width, height, ts, ntx, oxmin, oxma
         for i in range(c * n // nchunks, (c + 1) * n // nchunks):
             t = order[i]
             if rec_face[t] >= 0:
-                _fill_tiles(rec_xy, np.int64(t), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c)
+                _fill_tiles(rec_xy, np.int64(t), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c)
 
 
 @pjit
-def bin_fill_faces_kernel(rec_face, rec_xy, nf, kept, piece_off, width, height, ts, ntx,
+def bin_fill_faces_kernel(rec_face, rec_xy, nf, kept, piece_off, width, height, tsx, tsy, ntx,
                           oxmin, oxmax, oymin, oymax, pos, bins):
     """Fill pass matching the count fused into the setup's ``face_kernel``: the same
     face chunks, each chunk's packed slots, a clipped face's pieces at its marked
@@ -67,12 +67,13 @@ def bin_fill_faces_kernel(rec_face, rec_xy, nf, kept, piece_off, width, height, 
         for s in range(s0, s0 + kept[c]):
             code = rec_face[s]
             if code >= 0:
-                _fill_tiles(rec_xy, np.int64(s), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c)
+                _fill_tiles(rec_xy, np.int64(s), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, pos,
+                            bins, c)
             elif code <= -2:
                 i = -2 - code
                 for t in range(nf + piece_off[i], nf + piece_off[i + 1]):
-                    _fill_tiles(rec_xy, np.int64(t), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, pos, bins,
-                                c)
+                    _fill_tiles(rec_xy, np.int64(t), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, pos,
+                                bins, c)
 
 
 #: Bin entries whose records are gathered at a time before rasterizing them.
@@ -121,7 +122,7 @@ def _span(r, step, k0, k1):
 
 
 @pjit
-def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height, ts, ntx,
+def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height, tsx, tsy, ntx,
                   sox, soy, sfx, sfy, mode, fresh, id_base, span_min, depth_buf, id_buf):
     """Visibility pass: per tile, rasterize its bin into a tile-local z-buffer.
 
@@ -148,10 +149,10 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
         b1 = tile_start[tile + 1]
         if b0 == b1 and not fresh:
             continue
-        tx0 = (tile % ntx) * ts
-        ty0 = (tile // ntx) * ts
-        tx1 = min(tx0 + ts, width) - 1
-        ty1 = min(ty0 + ts, height) - 1
+        tx0 = (tile % ntx) * tsx
+        ty0 = (tile // ntx) * tsy
+        tx1 = min(tx0 + tsx, width) - 1
+        ty1 = min(ty0 + tsy, height) - 1
         tw = tx1 - tx0 + 1
         th = ty1 - ty0 + 1
         row_len = tw * ns

@@ -425,26 +425,27 @@ def pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax):
 
 
 @jit(inline="always")
-def count_tiles(rec_xy, t, width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c):
+def count_tiles(rec_xy, t, width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, counts, c):
     """Add record ``t`` to ``counts[c, tile]`` of every tile its sample bounding box touches."""
     px0, px1, py0, py1 = pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
     if px0 > px1 or py0 > py1:
         return
-    count_range(px0, px1, py0, py1, ts, ntx, counts, c)
+    count_range(px0, px1, py0, py1, tsx, tsy, ntx, counts, c)
 
 
 @jit(inline="always")
-def count_range(px0, px1, py0, py1, ts, ntx, counts, c):
-    """Add one to ``counts[c, tile]`` of every tile that pixels ``[px0, px1] x [py0, py1]`` touch."""
-    for ty in range(py0 // ts, py1 // ts + 1):
-        for tx in range(px0 // ts, px1 // ts + 1):
+def count_range(px0, px1, py0, py1, tsx, tsy, ntx, counts, c):
+    """Add one to ``counts[c, tile]`` of every ``tsx`` x ``tsy`` tile that pixels
+    ``[px0, px1] x [py0, py1]`` touch."""
+    for ty in range(py0 // tsy, py1 // tsy + 1):
+        for tx in range(px0 // tsx, px1 // tsx + 1):
             counts[c, ty * ntx + tx] += 1
 
 
 @pjit
 def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy, clip_faces, piece_off,
                 rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map,
-                ts, ntx, oxmin, oxmax, oymin, oymax, sox, soy, counts, kept):
+                tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, sox, soy, counts, kept):
     """One pass over all faces, in ``kept.shape[0]`` contiguous chunks of faces.
 
     Chunk ``c`` (faces ``f0 = c F // n ... f1``) writes its records to slots
@@ -461,7 +462,7 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
     the records that exist (a dense mesh keeps a fifth of its faces).
 
     With binning, each record is also counted into ``counts[chunk, tile]``
-    for the tiles of size ``ts`` its sample bounding box touches (the binning
+    for the ``tsx`` x ``tsy`` tiles its sample bounding box touches (the binning
     count pass, fused here; pass a (0, 0) ``counts`` to skip it).
     """
     nf = faces.shape[0]
@@ -495,7 +496,8 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
                 t += 1
                 if binning:
                     for p in range(nf + k, nf + k + n):
-                        count_tiles(rec_xy, np.int64(p), width, height, ts, ntx, oxmin, oxmax, oymin, oymax, counts, c)
+                        count_tiles(rec_xy, np.int64(p), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax,
+                                    counts, c)
                 continue
             x0 = np.int64(vfix[i0, 0])
             y0 = np.int64(vfix[i0, 1])
@@ -533,7 +535,7 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
                               vscr[i2, 0], vscr[i2, 1], vscr[i1, 0], vscr[i1, 1], rec_face, rec_map, rec_xy,
                               rec_plane)
             if binning:  # the sample bounding box found above is the record's pixel range
-                count_range(sx0, sx1, sy0, sy1, ts, ntx, counts, c)
+                count_range(sx0, sx1, sy0, sy1, tsx, tsy, ntx, counts, c)
             t += 1
         kept[c] = t - f0 if in_range else -1
         for e in range(t, f1):

@@ -184,8 +184,11 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
         Reconstruction filter of the resolve (:func:`resolve`).
     filter_radius : float, optional
         Radius for a callable filter.
-    tile_size : int, optional
-        Screen tile edge in pixels (default 64 / 32 / 16 by samples).
+    tile_size : int or (int, int), optional
+        Screen tiles of the visibility pass: an edge in pixels (square tiles) or
+        a ``(width, height)`` pair. Default (256, 16) at one sample, (64, 16) up
+        to 4 samples, (32, 8) above (:func:`.visibility.tile_size_for`). The
+        image does not depend on it.
 
     Returns
     -------
@@ -239,7 +242,11 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
         check_choice("filter", filter, ("box", "tent", "gaussian"))
     if callable(filter) and filter_radius is None:
         raise ValueError("`filter_radius` is required with a callable `filter`")
-    if tile_size is not None:
+    if isinstance(tile_size, (tuple, list)):
+        if len(tile_size) != 2:
+            raise ValueError(f"`tile_size` must be an edge or a (width, height) pair; got {len(tile_size)} values")
+        tile_size = (as_positive_int("tile_size", tile_size[0]), as_positive_int("tile_size", tile_size[1]))
+    elif tile_size is not None:
         tile_size = as_positive_int("tile_size", tile_size)
     mode = "none" if s == 1 else antialias
     box = isinstance(filter, str) and filter == "box" and filter_radius is None

@@ -135,7 +135,7 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
         Clip against the far plane (z_ndc >= -1). Without it, fragments behind
         the far plane still fail the depth test against the clear depth 1.0.
     binning : tuple, optional
-        ``(tile_size, nchunks, ((sx, sy), ...))``: also run the binning count
+        ``((tile_width, tile_height), nchunks, ((sx, sy), ...))``: also run the binning count
         pass (fused into the setup pass) for tiles of that size and the sample
         offsets in 1/256 px; the visibility pass then only fills. Knowing the
         samples, the pass also drops the triangles that cover none.
@@ -199,19 +199,19 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
     side_clip = np.empty((k, 3, 4))
     side_map = np.empty((k, 3, 3))
     if binning is not None:
-        ts, nchunks, qoff = binning
-        ntx = -(-width // ts)
-        bin_counts = np.zeros((nchunks, ntx * -(-height // ts)), np.int64)
+        (tsx, tsy), nchunks, qoff = binning
+        ntx = -(-width // tsx)
+        bin_counts = np.zeros((nchunks, ntx * -(-height // tsy)), np.int64)
         sox, soy, lims = sample_arrays(qoff)
     else:
-        ts, lims, ntx, nchunks = 1, (0, 0, 0, 0), 1, 1
+        tsx, tsy, lims, ntx, nchunks = 1, 1, (0, 0, 0, 0), 1, 1
         bin_counts = np.zeros((0, 0), np.int64)
         sox = soy = np.zeros(0, np.int64)
     kept = np.zeros(nchunks, np.int64)
     if nf:
         K.face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, gx, gy, clip_faces,
                       piece_off, rec_face, rec_map, rec_xy, rec_plane, side_clip, side_map,
-                      ts, ntx, *lims, sox, soy, bin_counts, kept)
+                      tsx, tsy, ntx, *lims, sox, soy, bin_counts, kept)
         if kept.min() < 0:  # the face pass found an index out of range
             _raise_bad_faces(faces, n)
     # draw order: each clipped face's pieces right after its marked slot

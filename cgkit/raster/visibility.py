@@ -25,14 +25,32 @@ from . import _raster_kernels as R
 from ._setup_kernels import SUBPIXEL
 from .setup import sample_arrays
 
-__all__ = ["tile_size_for", "visibility_pass", "painter_order", "coverage_counts"]
+__all__ = ["tile_size_for", "tile_shape", "visibility_pass", "painter_order", "coverage_counts"]
 
 _MODES = {"zbuffer": 0, "painter": 1, "count": 2}
 
 
 def tile_size_for(samples):
-    """Default tile edge in pixels: tile-local buffers stay about 32K samples."""
-    return 64 if samples == 1 else 32 if samples <= 4 else 16
+    """Default tile ``(width, height)`` in pixels: wide tiles of at most 4096 samples.
+
+    A tile's buffers go back to the framebuffer row by row. A row of a 64 x 64
+    tile is 256 bytes of depth, and on a virtual machine (nested page tables)
+    each such short row costs a page-translation miss: writing the clear values
+    of a 4096 x 4096 frame tile by tile took 53 ms in 64 x 64 tiles, 24 ms in
+    128 x 32, 13.4 ms in 256 x 16 and 8 ms as one flat pass (two threads).
+    Shorter tiles put a triangle in more bins, which the binning pays for.
+    """
+    return (256, 16) if samples == 1 else (64, 16) if samples <= 4 else (32, 8)
+
+
+def tile_shape(tile_size, samples):
+    """``(width, height)`` of the tiles: ``tile_size`` an edge (square tiles), a
+    ``(width, height)`` pair, or None for :func:`tile_size_for`."""
+    if tile_size is None:
+        return tile_size_for(samples)
+    if isinstance(tile_size, tuple):
+        return (int(tile_size[0]), int(tile_size[1]))
+    return (int(tile_size), int(tile_size))
 
 
 def chunks_for(n):
@@ -48,7 +66,7 @@ def quantized_offsets(offsets):
 
 def binning_for(n_faces, offsets, tile_size=None):
     """The ``binning`` argument of :func:`triangle_setup` matching :func:`visibility_pass`."""
-    return (tile_size or tile_size_for(offsets.shape[0]), chunks_for(n_faces), quantized_offsets(offsets))
+    return (tile_shape(tile_size, offsets.shape[0]), chunks_for(n_faces), quantized_offsets(offsets))
 
 
 def _balanced_order(costs, threads):
@@ -104,8 +122,9 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     h, w, s = depth_buf.shape
     if order.shape[0] == 0 and not fresh:
         return
-    ts = tile_size or tile_size_for(s)
-    ntx, nty = -(-w // ts), -(-h // ts)
+    ts = tile_shape(tile_size, s)
+    tsx, tsy = ts
+    ntx, nty = -(-w // tsx), -(-h // tsy)
     ntiles = ntx * nty
     qoff = quantized_offsets(offsets)
     sox, soy, lims = sample_arrays(qoff)
@@ -117,7 +136,7 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
         counts = geometry.bin_counts
     else:
         counts = np.zeros((chunks_for(order.shape[0]), ntiles), np.int64)
-        R.bin_count_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, ts, ntx, *lims, counts)
+        R.bin_count_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, tsx, tsy, ntx, *lims, counts)
     per_tile = counts.sum(axis=0)
     tile_start = np.zeros(ntiles + 1, np.int64)
     np.cumsum(per_tile, out=tile_start[1:])
@@ -127,12 +146,12 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     bins = np.empty(int(tile_start[-1]), np.int32)
     if fused:
         R.bin_fill_faces_kernel(geometry.rec_face, geometry.rec_xy, geometry.faces.shape[0], geometry.chunk_kept,
-                                geometry.piece_off, w, h, ts, ntx, *lims, pos, bins)
+                                geometry.piece_off, w, h, tsx, tsy, ntx, *lims, pos, bins)
     else:
-        R.bin_fill_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, ts, ntx, *lims, pos, bins)
+        R.bin_fill_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, tsx, tsy, ntx, *lims, pos, bins)
     tile_order = _balanced_order(per_tile, num_threads())
     span_min = R.SPAN_MIN if s == 1 else R.SPAN_MIN_MULTI
-    R.raster_kernel(geometry.rec_xy, geometry.rec_plane, bins, tile_start, tile_order, w, h, ts, ntx,
+    R.raster_kernel(geometry.rec_xy, geometry.rec_plane, bins, tile_start, tile_order, w, h, tsx, tsy, ntx,
                     sox, soy, sfx, sfy, _MODES[mode], bool(fresh), int(id_base), span_min, depth_buf, id_buf)
 
 
