@@ -80,9 +80,16 @@ def bin_fill_faces_kernel(rec_face, rec_xy, nf, kept, piece_off, width, height, 
 GATHER = 256
 
 #: Bounding-box width (pixels, minus one) from which rows are walked as exact spans;
-#: narrower triangles test each sample.
-SPAN_MIN = 8  # one sample per pixel
+#: narrower triangles test each sample. With one sample the box rows are tested
+#: without branches (vectorized), which beats the spans' divisions and branchy
+#: depth tests up to wide boxes (soup of 1M at 4096^2: 1097 ms with spans from 8 px,
+#: 555 ms from 100 px; a 10k sphere 38.8 -> 34.4 ms).
+SPAN_MIN = 128  # one sample per pixel
 SPAN_MIN_MULTI = 16  # several samples: a span per sample and row
+
+#: 0.0, 1.0, 2.0, ...: pixel offsets within a box row, as floats, for the branch-free
+#: one-sample path (box rows of at most ``XOFF.shape[0] - 4`` pixels take it).
+XOFF = np.arange(SPAN_MIN + 4, dtype=np.float64)
 
 
 @jit(inline="always")
@@ -163,8 +170,9 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                     dflat[k] = 1.0
                     iflat[k] = -1
             continue
-        zb = np.empty(tw * th * ns, np.float32)
-        ib = np.empty(tw * th * ns, np.int32)
+        zb = np.empty(tw * th * ns + 4, np.float32)  # + 4: a box row's last group of 4 may pass the end
+        ib = np.empty(tw * th * ns + 4, np.int32)
+        zb[tw * th * ns:] = 1.0
         if fresh:
             zb[:] = 1.0
             ib[:] = -1
@@ -239,23 +247,27 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                                     zb[q] = d
                                     ib[q] = tid
                     continue
-                if ns == 1 and mode == 0:
-                    # one sample per pixel, narrow triangle: the edge test with the sample offset folded in
-                    cx = sfx[0]
+                if ns == 1 and mode == 0 and px1 - px0 < XOFF.shape[0] - 4:
+                    # one sample per pixel, narrow triangle: each box row in whole groups of 4 pixels,
+                    # tested and written without branches so that the loop vectorizes (masked lanes,
+                    # the pixels past the box included, keep their values)
+                    xb = px0 + sfx[0]
+                    n = px1 - px0 + 1
+                    n4 = (n + 3) & ~3
                     for py in range(py0, py1 + 1):
                         r0, r1, r2 = _row_edges(a0, b0_, c0 + e0s[0], a1, b1_, c1 + e1s[0], a2, b2_, c2 + e2s[0],
                                                 px0, py)
-                        row = (py - ty0) * tw - tx0
+                        row = (py - ty0) * tw - tx0 + px0
                         dy = pb * (py + sfy[0])
-                        for px in range(px0, px1 + 1):
-                            if (r0 | r1 | r2) >= 0:
-                                d = np.float32(pa * (px + cx) + dy + pc)
-                                if d < zb[row + px]:
-                                    zb[row + px] = d
-                                    ib[row + px] = tid
-                            r0 += step0
-                            r1 += step1
-                            r2 += step2
+                        zr = zb[row:row + n4]
+                        ir = ib[row:row + n4]
+                        for k in range(n4):
+                            inside = (((r0 + k * step0) | (r1 + k * step1) | (r2 + k * step2)) >= 0) & (k < n)
+                            d = np.float32(pa * (xb + XOFF[k]) + dy + pc)
+                            z = zr[k]
+                            c = inside & (d < z)
+                            zr[k] = d if c else z
+                            ir[k] = tid if c else ir[k]
                     continue
                 for py in range(py0, py1 + 1):
                     r0, r1, r2 = _row_edges(a0, b0_, c0, a1, b1_, c1, a2, b2_, c2, px0, py)

@@ -6,7 +6,8 @@ import pytest
 from cgkit.raster import DrawCall, rasterize, render
 from cgkit.raster.setup import triangle_setup
 from cgkit.raster.samples import sample_pattern
-from cgkit.raster.visibility import coverage_counts, tile_shape, tile_size_for
+from cgkit.raster import _raster_kernels as R
+from cgkit.raster.visibility import coverage_counts, tile_shape, tile_size_for, visibility_pass
 
 from tests.raster._raster_reference import clip_from_screen
 
@@ -14,16 +15,16 @@ W, H = 97, 61  # not a multiple of any tile edge below
 TILES = [None, 1, 7, 64, (13, 5), (3, 40), (256, 16), (500, 1)]
 
 
-def _scene(seed=3):
+def _scene(seed=3, w=W, h=H, largest=25.0):
     """Overlapping triangles of all sizes (slivers up to screen-sized), with exact depth
     ties between copies, a few crossing the near plane, in random winding."""
     rng = np.random.default_rng(seed)
     n = 260
-    size = np.exp(rng.uniform(np.log(0.3), np.log(25.0), n))[:, None, None]
-    centers = rng.uniform(-10, [W + 10, H + 10], (n, 1, 2))
+    size = np.exp(rng.uniform(np.log(0.3), np.log(largest), n))[:, None, None]
+    centers = rng.uniform(-10, [w + 10, h + 10], (n, 1, 2))
     xy = (centers + size * rng.normal(size=(n, 3, 2))).reshape(-1, 2)
     depth = np.repeat(rng.uniform(0.05, 0.95, n), 3) + rng.normal(scale=0.02, size=3 * n)
-    clip = clip_from_screen(xy, W, H, z=1 - 2 * depth)
+    clip = clip_from_screen(xy, w, h, z=1 - 2 * depth)
     clip[:30, 3] *= np.where(np.arange(30) % 3 == 0, -1.0, 1.0)  # some vertices behind the camera
     faces = np.arange(3 * n).reshape(n, 3)
     faces = np.concatenate([faces, faces[::7]])  # copies: equal depths, the earlier one wins
@@ -92,3 +93,55 @@ def test_bad_tile_sizes_are_rejected(tile, match):
     clip, faces = _scene()
     with pytest.raises((ValueError, TypeError), match=match):
         rasterize(clip, faces, width=8, height=8, tile_size=tile)
+
+
+def _reference_zbuffer(geometry, offsets, w, h):
+    """Brute-force z-buffer over the set-up records, in numpy: exact integer edge
+    functions with the top-left rule, float32 depth from the record's plane with the
+    kernel's expression order, strict less (earlier records win ties)."""
+    s = offsets.shape[0]
+    q = np.round(offsets * 256).astype(np.int64)
+    px, py = np.meshgrid(np.arange(w), np.arange(h))
+    X = (px[..., None] << 8) + q[:, 0]  # (H, W, S) sample positions, 1/256 px
+    Y = (py[..., None] << 8) + q[:, 1]
+    fx = px[..., None] + offsets[:, 0]
+    fy = py[..., None] + offsets[:, 1]
+    depth = np.ones((h, w, s), np.float32)
+    ids = np.full((h, w, s), -1, np.int32)
+    for t in geometry.order:
+        if geometry.rec_face[t] < 0:
+            continue
+        x0, y0, x1, y1, x2, y2 = geometry.rec_xy[t].astype(np.int64)
+        inside = np.ones((h, w, s), bool)
+        for (xa, ya), (xb, yb) in (((x1, y1), (x2, y2)), ((x2, y2), (x0, y0)), ((x0, y0), (x1, y1))):
+            a, b = ya - yb, xb - xa
+            bias = 0 if (a > 0 or (a == 0 and b < 0)) else 1
+            inside &= a * X + b * Y - (a * xa + b * ya) - bias >= 0
+        pa, pb, pc = geometry.rec_plane[t]
+        d = (pa * fx + pb * fy + pc).astype(np.float32)
+        win = inside & (d < depth)
+        depth[win] = d[win]
+        ids[win] = t
+    return depth, ids
+
+
+@pytest.mark.parametrize("samples", [1, 4])
+@pytest.mark.parametrize("w, h, largest", [(W, H, 25.0), (420, 37, 160.0)])
+def test_visibility_pass_equals_a_brute_force_zbuffer(samples, w, h, largest):
+    """Slivers, small and large triangles (the box and the span paths of the pass), ties."""
+    clip, faces = _scene(17, w, h, largest)
+    clip[:, 3] = np.abs(clip[:, 3])  # no clipping: every record is a face
+    offsets = sample_pattern(samples)
+    g = triangle_setup(clip, faces, w, h)
+    xy = g.rec_xy[g.rec_face >= 0]
+    box = xy[:, 0::2].max(1) // 256 - np.maximum(xy[:, 0::2].min(1) // 256, 0)
+    span_min = R.SPAN_MIN if samples == 1 else R.SPAN_MIN_MULTI
+    assert (box >= span_min).sum() >= 5 or w == W and samples == 1  # both paths are exercised
+    ref_depth, ref_ids = _reference_zbuffer(g, offsets, w, h)
+    assert (ref_ids >= 0).mean() > 0.5
+    for tile in (None, 5, (w, h)):
+        depth = np.empty((h, w, samples), np.float32)
+        ids = np.empty((h, w, samples), np.int32)
+        visibility_pass(g, g.order, offsets, depth, ids, 0, tile_size=tile, fresh=True)
+        np.testing.assert_array_equal(ids, ref_ids, err_msg=str(tile))
+        np.testing.assert_array_equal(depth, ref_depth, err_msg=str(tile))
