@@ -181,7 +181,9 @@ def memory_case():
             fh.write("5")
         base = _read_status_kib("VmRSS")
         run()
-        return (_read_status_kib("VmHWM") - base) * 1024
+        rise = (_read_status_kib("VmHWM") - base) * 1024
+        scratch = sys.modules.get("cgkit.raster.scratch")  # buffers kept between renders (resident)
+        return rise, scratch.scratch_bytes() if scratch is not None else 0
     return measure
 
 
@@ -273,7 +275,7 @@ def compile_times(directory):
 # --------------------------------------------------------------------------- the table
 
 COLUMNS = ["scene", "triangles", "resolution", "samples", "cgkit", "opengl", "cgkit/GL", "target", "meets",
-           "cgkit peak", "GL peak", "GL framebuffers", "coverage differs"]
+           "cgkit peak", "cgkit scratch", "GL peak", "GL framebuffers", "coverage differs"]
 
 
 def run_row(cg, gl, table, scene, resolution, samples, repeats):
@@ -294,7 +296,7 @@ def run_row(cg, gl, table, scene, resolution, samples, repeats):
         for key in ("memory", "summary", "render"):
             runner.drop(key)
         runner.prepare("free", "benchmarks.bench_raster:free_case")
-    mem_c, mem_g = mems
+    (mem_c, scratch_c), (mem_g, _) = mems
     n_faces = len(build_scene(scene)[1])
     # OpenGL's renderbuffers (RGBA32F color + 32-bit depth per sample, plus the resolve
     # target with MSAA) are allocated when the row is prepared, so its peak rise omits them.
@@ -304,6 +306,7 @@ def run_row(cg, gl, table, scene, resolution, samples, repeats):
     table.add(scene=scene, triangles=n_faces, resolution=f"{w}x{h}", samples=samples,
               cgkit=t["cgkit"], opengl=t["opengl"], **{"cgkit/GL": ratio}, target=f"<= {target}",
               meets="yes" if ratio <= target else "NO", **{"cgkit peak": fmt_bytes(mem_c),
+                                                          "cgkit scratch": fmt_bytes(scratch_c),
                                                           "GL peak": fmt_bytes(mem_g),
                                                           "GL framebuffers": fmt_bytes(gl_fb),
                                                           "coverage differs": f"{100 * differs:.3f}%"})
@@ -331,7 +334,8 @@ def main(argv=None):
                   notes="Medians of interleaved repeats (± half the max-min spread), each renderer in its "
                         "own process. Target: cgkit/GL <= 1.0 on every row, <= 0.5 at >= 1M triangles. "
                         "Peak: VmHWM rise during one render in the worker (previous output still alive); "
-                        "'GL framebuffers': OpenGL's renderbuffers, resident before the call. 'coverage differs': share of "
+                        "'cgkit scratch': cgkit's buffers for temporaries, kept between renders (resident "
+                        "before the call, like 'GL framebuffers': OpenGL's renderbuffers). 'coverage differs': share of "
                         "pixels covered in one render only (anti-aliased edges count at 4x). "
                         f"{repeats} timed repeats after 1 warm-up per row.")
     cg, gl = ProcessRunner(), ProcessRunner()

@@ -31,7 +31,7 @@ from .samples import sample_pattern
 from .setup import MAX_RESOLUTION, triangle_setup, vertex_stage
 from .shading import shade_draw
 from .visibility import binning_for, painter_order, visibility_pass
-from . import _fragment_kernels as F
+from . import _fragment_kernels as F, scratch
 from ._setup_kernels import transform_kernel
 
 __all__ = ["DrawCall", "render", "rasterize"]
@@ -117,11 +117,11 @@ class DrawCall:
             object.__setattr__(d, k, v)
         return d
 
-    def _vertex_stage(self, width, height, clip_far):
+    def _vertex_stage(self, width, height, clip_far, alloc=np.empty):
         """The setup's vertex pass on the fly from the positions (no clip array); raises
         on non-finite clip coordinates like :meth:`clip_positions`."""
         m = np.eye(4) if self.transform is None else np.ascontiguousarray(self.transform)
-        st = vertex_stage(self.vertices, m, width, height, clip_far=clip_far)
+        st = vertex_stage(self.vertices, m, width, height, clip_far=clip_far, alloc=alloc)
         if st.n_bad:
             self.clip_positions()  # raises, naming the vertices or the transform result
             raise ValueError("`vertices` (after `transform`) must be finite")
@@ -250,7 +250,14 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
         tile_size = as_positive_int("tile_size", tile_size)
     mode = "none" if s == 1 else antialias
     box = isinstance(filter, str) and filter == "box" and filter_radius is None
+    with scratch.session() as sc:  # the temporaries that never leave the call, from reused buffers
+        return _render(draws, w, h, s, offsets, visibility, clip_far, clear, ch, filter, filter_radius, tile_size,
+                       mode, box, sc.empty)
 
+
+def _render(draws, w, h, s, offsets, visibility, clip_far, clear, ch, filter, filter_radius, tile_size, mode, box,
+            alloc):
+    """:func:`render` after validation; ``alloc`` makes the arrays that do not outlive the call."""
     # visibility pass, draw call after draw call, into shared sample buffers
     # the first draw call's visibility pass writes every sample (clear values where empty)
     depth_buf = np.empty((h, w, s), np.float32)
@@ -259,19 +266,20 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
         depth_buf[:] = 1.0
         id_buf[:] = -1
     # the vertex pass of every draw call first: it validates every transform result before any rendering
-    stages = [d._vertex_stage(w, h, bool(clip_far)) for d in draws]
+    stages = [d._vertex_stage(w, h, bool(clip_far), alloc) for d in draws]
     geoms, bases = [], []
     base = 0
     for d, st in zip(draws, stages):
         binning = binning_for(d.faces.shape[0], offsets, tile_size) if visibility == "zbuffer" else None
         # clip positions are stored only when some face needs clipping
         g = triangle_setup(d.clip_positions() if st.n_clip else None, d.faces, w, h,
-                           cull_backfaces=d.cull_backfaces, clip_far=bool(clip_far), binning=binning, stage=st)
+                           cull_backfaces=d.cull_backfaces, clip_far=bool(clip_far), binning=binning, stage=st,
+                           alloc=alloc)
         if base + g.n_records >= 2**31 - 1:
             raise ValueError("`draws`: more than 2**31 - 2 triangles in total after clipping")
         order = painter_order(g) if visibility == "painter" else g.order
         visibility_pass(g, order, offsets, depth_buf, id_buf, base, mode=visibility,
-                        tile_size=tile_size, fresh=not geoms)
+                        tile_size=tile_size, fresh=not geoms, alloc=alloc)
         geoms.append(g)
         bases.append(base)
         base += g.n_records

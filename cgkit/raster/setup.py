@@ -95,19 +95,20 @@ def _guard(width, height):
     return 1.0 + 2.0 * K.GUARD_BAND / width, 1.0 + 2.0 * K.GUARD_BAND / height
 
 
-def vertex_stage(vertices, transform, width, height, *, clip_far=False):
+def vertex_stage(vertices, transform, width, height, *, clip_far=False, alloc=np.empty):
     """The vertex pass straight from positions: clip positions ``transform @ [v, 1]``
     are computed per vertex and not stored (they are only needed when a face is
     clipped; see :func:`triangle_setup`'s ``stage``).
 
     ``vertices`` (N, 3) or (N, 4) and ``transform`` (4, 4) are contiguous
     float64. ``n_bad`` counts the non-finite clip coordinates (the caller
-    raises); ``n_clip`` the vertices that need clipping.
+    raises); ``n_clip`` the vertices that need clipping. ``alloc(shape, dtype)``
+    makes its arrays (``np.empty``, or a render's scratch session).
     """
     n = vertices.shape[0]
-    vscr = np.empty((n, 4))
-    vfix = np.empty((n, 2), np.int32)
-    vcode = np.empty(n, np.int32)
+    vscr = alloc((n, 4), np.float64)
+    vfix = alloc((n, 2), np.int32)
+    vcode = alloc(n, np.int32)
     n_clip = n_bad = 0
     if n:
         gx, gy = _guard(width, height)
@@ -117,7 +118,7 @@ def vertex_stage(vertices, transform, width, height, *, clip_far=False):
 
 
 def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far=False, binning=None,
-                   stage=None):
+                   stage=None, alloc=np.empty):
     """Trivial reject, clip, divide, viewport and snap a batch of triangles.
 
     Parameters
@@ -143,6 +144,9 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
         The vertex pass, already run by :func:`vertex_stage` with the same
         size and ``clip_far``; ``clip`` is then only needed (and may be None)
         when ``stage.n_clip`` is 0.
+    alloc : callable, optional
+        ``alloc(shape, dtype)`` makes the arrays that do not outlive a render
+        (``np.empty``, or a :mod:`.scratch` session); ``rec_face`` is always new.
 
     Returns
     -------
@@ -170,9 +174,9 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
             clip = np.empty((0, 4))
     else:
         n = clip.shape[0]
-        vscr = np.empty((n, 4))
-        vfix = np.empty((n, 2), np.int32)
-        vcode = np.empty(n, np.int32)
+        vscr = alloc((n, 4), np.float64)
+        vfix = alloc((n, 2), np.int32)
+        vcode = alloc(n, np.int32)
         n_clip = K.vertex_kernel(clip, width, height, gx, gy, clipmask, vscr, vfix, vcode) if n else 0
     nf = faces.shape[0]
     cull = bool(cull_backfaces)
@@ -192,12 +196,12 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
     t = nf + k
     if t >= 2**31 - 1:
         raise ValueError(f"`faces`: too many triangles after clipping ({t}); at most 2**31 - 2 per draw call")
-    rec_face = np.empty(t, np.int32)
-    rec_map = np.empty(t, np.int32)
-    rec_xy = np.empty((t, 6), np.int32)
-    rec_plane = np.empty((t, 3))
-    side_clip = np.empty((k, 3, 4))
-    side_map = np.empty((k, 3, 3))
+    rec_face = np.empty(t, np.int32)  # not from ``alloc``: the framebuffer keeps it (record -> face)
+    rec_map = alloc(t, np.int32)
+    rec_xy = alloc((t, 6), np.int32)
+    rec_plane = alloc((t, 3), np.float64)
+    side_clip = alloc((k, 3, 4), np.float64)
+    side_map = alloc((k, 3, 3), np.float64)
     if binning is not None:
         (tsx, tsy), nchunks, qoff = binning
         ntx = -(-width // tsx)

@@ -98,7 +98,7 @@ def painter_order(geometry):
 
 
 def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mode="zbuffer", tile_size=None,
-                    fresh=False):
+                    fresh=False, alloc=np.empty):
     """Rasterize one draw call's records into the sample buffers (in place).
 
     Parameters
@@ -118,6 +118,9 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     fresh : bool
         The buffers hold no earlier draw call: they are not read, and every
         sample is written (clear values where nothing is drawn).
+    alloc : callable, optional
+        ``alloc(shape, dtype)`` makes the tile bins (``np.empty``, or a
+        :mod:`.scratch` session).
     """
     h, w, s = depth_buf.shape
     if order.shape[0] == 0 and not fresh:
@@ -143,7 +146,7 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     # exclusive prefix sum in (tile, chunk) order: chunk c of tile k writes after chunks < c
     pos = (np.cumsum(counts, axis=0) - counts) + tile_start[:-1][None, :]
     pos = np.ascontiguousarray(pos)
-    bins = np.empty(int(tile_start[-1]), np.int32)
+    bins = alloc(int(tile_start[-1]), np.int32)
     if fused:
         R.bin_fill_faces_kernel(geometry.rec_face, geometry.rec_xy, geometry.faces.shape[0], geometry.chunk_kept,
                                 geometry.piece_off, w, h, tsx, tsy, ntx, *lims, pos, bins)
