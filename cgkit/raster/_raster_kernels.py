@@ -79,17 +79,45 @@ def bin_fill_faces_kernel(rec_face, rec_xy, nf, kept, piece_off, width, height, 
 #: Bin entries whose records are gathered at a time before rasterizing them.
 GATHER = 256
 
-#: Bounding-box width (pixels, minus one) from which rows are walked as exact spans;
-#: narrower triangles test each sample. With one sample the box rows are tested
-#: without branches (vectorized), which beats the spans' divisions and branchy
-#: depth tests up to wide boxes (soup of 1M at 4096^2: 1097 ms with spans from 8 px,
-#: 555 ms from 100 px; a 10k sphere 38.8 -> 34.4 ms).
-SPAN_MIN = 128  # one sample per pixel
-SPAN_MIN_MULTI = 16  # several samples: a span per sample and row
+#: Bounding-box width (pixels, minus one) from which rows are walked as exact spans
+#: (per sample); narrower triangles test every sample of their box rows without
+#: branches (vectorized), which beats the spans' divisions and branchy depth tests up
+#: to wide boxes. Visibility pass alone, one process: soup of 1M at 4096^2, 1 spp
+#: 1097 ms with spans from 8 px, 555 ms from 100 px; 4x 3.04 s with spans from 16 px,
+#: 2.18 s from 40 px.
+SPAN_MIN = 128
 
 #: 0.0, 1.0, 2.0, ...: pixel offsets within a box row, as floats, for the branch-free
-#: one-sample path (box rows of at most ``XOFF.shape[0] - 4`` pixels take it).
+#: path (box rows of at most ``XOFF.shape[0] - 4`` pixels take it).
 XOFF = np.arange(SPAN_MIN + 4, dtype=np.float64)
+
+
+@jit(inline="always")
+def _interleave(zb, ib, src, plane, n, ns, dflat, iflat, o):
+    """Pixels ``src .. src + n - 1`` of the sample planes into framebuffer row ``o`` (samples adjacent)."""
+    if ns == 1:
+        for k in range(n):
+            dflat[o + k] = zb[src + k]
+            iflat[o + k] = ib[src + k]
+    elif ns == 4:  # the common case, with a constant stride (the loop vectorizes)
+        for k in range(n):
+            for s in range(4):
+                dflat[o + 4 * k + s] = zb[s * plane + src + k]
+                iflat[o + 4 * k + s] = ib[s * plane + src + k]
+    else:
+        for k in range(n):
+            for s in range(ns):
+                dflat[o + k * ns + s] = zb[s * plane + src + k]
+                iflat[o + k * ns + s] = ib[s * plane + src + k]
+
+
+@jit(inline="always")
+def _deinterleave(dflat, iflat, o, zb, ib, dst, plane, n, ns):
+    """Framebuffer row ``o`` (samples adjacent) into pixels ``dst .. dst + n - 1`` of the sample planes."""
+    for k in range(n):
+        for s in range(ns):
+            zb[s * plane + dst + k] = dflat[o + k * ns + s]
+            ib[s * plane + dst + k] = iflat[o + k * ns + s]
 
 
 @jit(inline="always")
@@ -170,18 +198,19 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                     dflat[k] = 1.0
                     iflat[k] = -1
             continue
-        zb = np.empty(tw * th * ns + 4, np.float32)  # + 4: a box row's last group of 4 may pass the end
-        ib = np.empty(tw * th * ns + 4, np.int32)
-        zb[tw * th * ns:] = 1.0
+        # tile-local buffers, one plane per sample: sample s of tile pixel (x, y) at
+        # s * plane + y * tw + x (+ 4: a box row's last group of 4 may pass the end)
+        plane = tw * th
+        zb = np.empty(plane * ns + 4, np.float32)
+        ib = np.empty(plane * ns + 4, np.int32)
+        zb[plane * ns:] = 1.0
         if fresh:
             zb[:] = 1.0
             ib[:] = -1
         else:
             for yy in range(th):
                 o = (ty0 + yy) * stride + tx0 * ns
-                for k in range(row_len):
-                    zb[yy * row_len + k] = dflat[o + k]
-                    ib[yy * row_len + k] = iflat[o + k]
+                _deinterleave(dflat, iflat, o, zb, ib, yy * tw, plane, tw, ns)
         e0s = np.empty(ns, np.int64)
         e1s = np.empty(ns, np.int64)
         e2s = np.empty(ns, np.int64)
@@ -242,32 +271,33 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                             dy = pb * (py + sfy[s])  # the depth below is summed in the per-sample path's order
                             for k in range(k0, k1 + 1):
                                 d = np.float32(pa * (px0 + k + cx) + dy + pc)
-                                q = (row + k) * ns + s
+                                q = s * plane + row + k
                                 if d < zb[q]:
                                     zb[q] = d
                                     ib[q] = tid
                     continue
-                if ns == 1 and mode == 0 and px1 - px0 < XOFF.shape[0] - 4:
-                    # one sample per pixel, narrow triangle: each box row in whole groups of 4 pixels,
-                    # tested and written without branches so that the loop vectorizes (masked lanes,
-                    # the pixels past the box included, keep their values)
-                    xb = px0 + sfx[0]
+                if mode == 0 and px1 - px0 < XOFF.shape[0] - 4:
+                    # narrower triangle: each sample plane's box rows in whole groups of 4 pixels,
+                    # tested and written without branches so that the loop vectorizes (masked
+                    # lanes, the pixels past the box included, keep their values)
                     n = px1 - px0 + 1
                     n4 = (n + 3) & ~3
-                    for py in range(py0, py1 + 1):
-                        r0, r1, r2 = _row_edges(a0, b0_, c0 + e0s[0], a1, b1_, c1 + e1s[0], a2, b2_, c2 + e2s[0],
-                                                px0, py)
-                        row = (py - ty0) * tw - tx0 + px0
-                        dy = pb * (py + sfy[0])
-                        zr = zb[row:row + n4]
-                        ir = ib[row:row + n4]
-                        for k in range(n4):
-                            inside = (((r0 + k * step0) | (r1 + k * step1) | (r2 + k * step2)) >= 0) & (k < n)
-                            d = np.float32(pa * (xb + XOFF[k]) + dy + pc)
-                            z = zr[k]
-                            c = inside & (d < z)
-                            zr[k] = d if c else z
-                            ir[k] = tid if c else ir[k]
+                    for s in range(ns):
+                        xb = px0 + sfx[s]
+                        for py in range(py0, py1 + 1):
+                            r0, r1, r2 = _row_edges(a0, b0_, c0 + e0s[s], a1, b1_, c1 + e1s[s], a2, b2_,
+                                                    c2 + e2s[s], px0, py)
+                            row = s * plane + (py - ty0) * tw - tx0 + px0
+                            dy = pb * (py + sfy[s])
+                            zr = zb[row:row + n4]
+                            ir = ib[row:row + n4]
+                            for k in range(n4):
+                                inside = (((r0 + k * step0) | (r1 + k * step1) | (r2 + k * step2)) >= 0) & (k < n)
+                                d = np.float32(pa * (xb + XOFF[k]) + dy + pc)
+                                z = zr[k]
+                                c = inside & (d < z)
+                                zr[k] = d if c else z
+                                ir[k] = tid if c else ir[k]
                     continue
                 for py in range(py0, py1 + 1):
                     r0, r1, r2 = _row_edges(a0, b0_, c0, a1, b1_, c1, a2, b2_, c2, px0, py)
@@ -278,7 +308,7 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                             e1 = r1 + e1s[s]
                             e2 = r2 + e2s[s]
                             if (e0 | e1 | e2) >= 0:
-                                q = (row + px) * ns + s
+                                q = s * plane + row + px
                                 if mode == 2:
                                     ib[q] += 1
                                     continue
@@ -289,8 +319,6 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                         r0 += step0
                         r1 += step1
                         r2 += step2
-        for yy in range(th):  # tile rows back into the framebuffer rows (contiguous copies)
+        for yy in range(th):  # tile rows back into the framebuffer rows, the planes interleaved
             o = (ty0 + yy) * stride + tx0 * ns
-            for k in range(row_len):
-                dflat[o + k] = zb[yy * row_len + k]
-                iflat[o + k] = ib[yy * row_len + k]
+            _interleave(zb, ib, yy * tw, plane, tw, ns, dflat, iflat, o)

@@ -153,7 +153,7 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     else:
         R.bin_fill_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, tsx, tsy, ntx, *lims, pos, bins)
     tile_order = _balanced_order(per_tile, num_threads())
-    span_min = R.SPAN_MIN if s == 1 else R.SPAN_MIN_MULTI
+    span_min = R.SPAN_MIN
     R.raster_kernel(geometry.rec_xy, geometry.rec_plane, bins, tile_start, tile_order, w, h, tsx, tsy, ntx,
                     sox, soy, sfx, sfy, _MODES[mode], bool(fresh), int(id_base), span_min, depth_buf, id_buf)
 

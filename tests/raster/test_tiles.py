@@ -95,10 +95,11 @@ def test_bad_tile_sizes_are_rejected(tile, match):
         rasterize(clip, faces, width=8, height=8, tile_size=tile)
 
 
-def _reference_zbuffer(geometry, offsets, w, h):
+def _reference_zbuffer(geometry, offsets, w, h, state=None, id_base=0):
     """Brute-force z-buffer over the set-up records, in numpy: exact integer edge
     functions with the top-left rule, float32 depth from the record's plane with the
-    kernel's expression order, strict less (earlier records win ties)."""
+    kernel's expression order, strict less (earlier records win ties); ``state``:
+    the (depth, ids) of earlier draw calls."""
     s = offsets.shape[0]
     q = np.round(offsets * 256).astype(np.int64)
     px, py = np.meshgrid(np.arange(w), np.arange(h))
@@ -106,8 +107,11 @@ def _reference_zbuffer(geometry, offsets, w, h):
     Y = (py[..., None] << 8) + q[:, 1]
     fx = px[..., None] + offsets[:, 0]
     fy = py[..., None] + offsets[:, 1]
-    depth = np.ones((h, w, s), np.float32)
-    ids = np.full((h, w, s), -1, np.int32)
+    if state is None:
+        depth = np.ones((h, w, s), np.float32)
+        ids = np.full((h, w, s), -1, np.int32)
+    else:
+        depth, ids = state[0].copy(), state[1].copy()
     for t in geometry.order:
         if geometry.rec_face[t] < 0:
             continue
@@ -121,11 +125,11 @@ def _reference_zbuffer(geometry, offsets, w, h):
         d = (pa * fx + pb * fy + pc).astype(np.float32)
         win = inside & (d < depth)
         depth[win] = d[win]
-        ids[win] = t
+        ids[win] = t + id_base
     return depth, ids
 
 
-@pytest.mark.parametrize("samples", [1, 4])
+@pytest.mark.parametrize("samples", [1, 4, 9])
 @pytest.mark.parametrize("w, h, largest", [(W, H, 25.0), (420, 37, 160.0)])
 def test_visibility_pass_equals_a_brute_force_zbuffer(samples, w, h, largest):
     """Slivers, small and large triangles (the box and the span paths of the pass), ties."""
@@ -135,8 +139,7 @@ def test_visibility_pass_equals_a_brute_force_zbuffer(samples, w, h, largest):
     g = triangle_setup(clip, faces, w, h)
     xy = g.rec_xy[g.rec_face >= 0]
     box = xy[:, 0::2].max(1) // 256 - np.maximum(xy[:, 0::2].min(1) // 256, 0)
-    span_min = R.SPAN_MIN if samples == 1 else R.SPAN_MIN_MULTI
-    assert (box >= span_min).sum() >= 5 or w == W and samples == 1  # both paths are exercised
+    assert (box >= R.SPAN_MIN).sum() >= 5 or w == W  # the wide scene exercises the span path
     ref_depth, ref_ids = _reference_zbuffer(g, offsets, w, h)
     assert (ref_ids >= 0).mean() > 0.5
     for tile in (None, 5, (w, h)):
@@ -145,3 +148,23 @@ def test_visibility_pass_equals_a_brute_force_zbuffer(samples, w, h, largest):
         visibility_pass(g, g.order, offsets, depth, ids, 0, tile_size=tile, fresh=True)
         np.testing.assert_array_equal(ids, ref_ids, err_msg=str(tile))
         np.testing.assert_array_equal(depth, ref_depth, err_msg=str(tile))
+
+
+@pytest.mark.parametrize("samples", [1, 4, 9])
+def test_a_second_draw_call_is_tested_against_the_first_like_the_brute_force_zbuffer(samples):
+    """The second pass reads the first one's samples into its tiles and writes them back."""
+    clip, faces = _scene(23, 150, 40, 60.0)
+    clip[:, 3] = np.abs(clip[:, 3])
+    offsets = sample_pattern(samples)
+    half = faces.shape[0] // 2
+    g1 = triangle_setup(clip, faces[:half], 150, 40)
+    g2 = triangle_setup(clip, faces[half:], 150, 40)
+    ref = _reference_zbuffer(g2, offsets, 150, 40, _reference_zbuffer(g1, offsets, 150, 40), id_base=g1.n_records)
+    assert (ref[1] >= g1.n_records).mean() > 0.2 and ((ref[1] >= 0) & (ref[1] < g1.n_records)).mean() > 0.2
+    for tile in (None, 7, (150, 40)):
+        depth = np.empty((40, 150, samples), np.float32)
+        ids = np.empty((40, 150, samples), np.int32)
+        visibility_pass(g1, g1.order, offsets, depth, ids, 0, tile_size=tile, fresh=True)
+        visibility_pass(g2, g2.order, offsets, depth, ids, g1.n_records, tile_size=tile)
+        np.testing.assert_array_equal(ids, ref[1], err_msg=str(tile))
+        np.testing.assert_array_equal(depth, ref[0], err_msg=str(tile))
