@@ -87,6 +87,12 @@ GATHER = 256
 #: 2.18 s from 40 px.
 SPAN_MIN = 128
 
+#: With several samples, boxes narrower than this (pixels, minus one) take the
+#: per-sample loop: a plane pass per sample costs more than it saves on them
+#: (sphere 1M at 1080p 4x: 64.5 ms with every box on the planes, 62.6 ms from 2 px;
+#: from 4 px the soup at 512^2 4x loses 140 -> 167 ms).
+BOX_MIN_MULTI = 2
+
 #: 0.0, 1.0, 2.0, ...: pixel offsets within a box row, as floats, for the branch-free
 #: path (box rows of at most ``XOFF.shape[0] - 4`` pixels take it).
 XOFF = np.arange(SPAN_MIN + 4, dtype=np.float64)
@@ -276,7 +282,7 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
                                     zb[q] = d
                                     ib[q] = tid
                     continue
-                if mode == 0 and px1 - px0 < XOFF.shape[0] - 4:
+                if mode == 0 and px1 - px0 < XOFF.shape[0] - 4 and (ns == 1 or px1 - px0 >= BOX_MIN_MULTI):
                     # narrower triangle: each sample plane's box rows in whole groups of 4 pixels,
                     # tested and written without branches so that the loop vectorizes (masked
                     # lanes, the pixels past the box included, keep their values)
