@@ -177,6 +177,13 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
     ``id_buf`` counts the triangles covering each sample, depth untouched.
     With ``fresh`` the buffers are not read: every tile (also those with an
     empty bin) starts from the clear values (depth 1, id -1) and is written.
+
+    Three ways through a triangle's box, all with the same per-sample values:
+    in z-buffer mode, boxes from ``span_min`` px wide walk each row's exact
+    span per sample (:func:`_span`); narrower ones test every sample of their
+    box rows without branches, one sample plane at a time (with several
+    samples, boxes under ``BOX_MIN_MULTI`` px and the other modes take the
+    per-sample loop). Hence the tile buffers hold one plane per sample.
     """
     ns = sox.shape[0]
     ntiles = tile_order.shape[0]
