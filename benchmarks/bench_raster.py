@@ -124,10 +124,11 @@ _LAST: dict = {}  # the last render in this worker, for the agreement summary
 
 def cgkit_case(*, scene, width, height, samples):
     """Zero-argument callable: one cgkit render, color and depth as numpy arrays."""
-    from cgkit.raster import render_mesh
+    from cgkit.raster import release_scratch, render_mesh
 
     v, f, n = build_scene(scene)
     cam = camera_for(width, height)
+    release_scratch()  # each row fills its own buffer pool (in the warm-up render), as a fresh process would
 
     def run():
         fb = render_mesh(v, f, cam, width=width, height=height, samples=samples, mode="shaded", normals=n)
