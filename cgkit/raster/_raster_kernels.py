@@ -162,6 +162,156 @@ def _span(r, step, k0, k1):
     return k0, k1
 
 
+@jit
+def _raster_tile(tile, rec_xy, rec_plane, bins, tile_start, width, height, tsx, tsy, ntx, sox, soy, sfx, sfy,
+                 mode, fresh, id_base, span_min, dflat, iflat, stride):
+    """One tile of :func:`raster_kernel` (a function of its own, compiled once: the parallel
+    loop's analysis passes need not look into it, which keeps the kernel's compile time down)."""
+    ns = sox.shape[0]
+    b0 = tile_start[tile]
+    b1 = tile_start[tile + 1]
+    if b0 == b1 and not fresh:
+        return
+    tx0 = (tile % ntx) * tsx
+    ty0 = (tile // ntx) * tsy
+    tx1 = min(tx0 + tsx, width) - 1
+    ty1 = min(ty0 + tsy, height) - 1
+    tw = tx1 - tx0 + 1
+    th = ty1 - ty0 + 1
+    row_len = tw * ns
+    if b0 == b1:
+        for yy in range(th):
+            o = (ty0 + yy) * stride + tx0 * ns
+            for k in range(o, o + row_len):
+                dflat[k] = 1.0
+                iflat[k] = -1
+        return
+    # tile-local buffers, one plane per sample: sample s of tile pixel (x, y) at
+    # s * plane + y * tw + x (+ 4: a box row's last group of 4 may pass the end)
+    plane = tw * th
+    zb = np.empty(plane * ns + 4, np.float32)
+    ib = np.empty(plane * ns + 4, np.int32)
+    zb[plane * ns:] = 1.0
+    if fresh:
+        zb[:] = 1.0
+        ib[:] = -1
+    else:
+        for yy in range(th):
+            o = (ty0 + yy) * stride + tx0 * ns
+            _deinterleave(dflat, iflat, o, zb, ib, yy * tw, plane, tw, ns)
+    e0s = np.empty(ns, np.int64)
+    e1s = np.empty(ns, np.int64)
+    e2s = np.empty(ns, np.int64)
+    gxy = np.empty((GATHER, 6), np.int32)
+    gpl = np.empty((GATHER, 3))
+    for g0 in range(b0, b1, GATHER):
+        g1 = min(g0 + GATHER, b1)
+        # gather the chunk's records first: independent loads, many cache misses in flight
+        # (a soup's bins reference records all over memory)
+        for k in range(g0, g1):
+            t = bins[k]
+            for q in range(6):
+                gxy[k - g0, q] = rec_xy[t, q]
+            for q in range(3):
+                gpl[k - g0, q] = rec_plane[t, q]
+        for k in range(g0, g1):
+            t = bins[k]
+            x0 = np.int64(gxy[k - g0, 0])
+            y0 = np.int64(gxy[k - g0, 1])
+            x1 = np.int64(gxy[k - g0, 2])
+            y1 = np.int64(gxy[k - g0, 3])
+            x2 = np.int64(gxy[k - g0, 4])
+            y2 = np.int64(gxy[k - g0, 5])
+            lo_x = min(x0, min(x1, x2))
+            hi_x = max(x0, max(x1, x2))
+            lo_y = min(y0, min(y1, y2))
+            hi_y = max(y0, max(y1, y2))
+            px0 = max(lo_x // SUBPIXEL, tx0)
+            px1 = min(hi_x // SUBPIXEL, tx1)
+            py0 = max(lo_y // SUBPIXEL, ty0)
+            py1 = min(hi_y // SUBPIXEL, ty1)
+            if px0 > px1 or py0 > py1:
+                continue
+            a0, b0_, c0, a1, b1_, c1, a2, b2_, c2 = edge_functions(x0, y0, x1, y1, x2, y2)
+            for s in range(ns):
+                e0s[s] = a0 * sox[s] + b0_ * soy[s]
+                e1s[s] = a1 * sox[s] + b1_ * soy[s]
+                e2s[s] = a2 * sox[s] + b2_ * soy[s]
+            pa = gpl[k - g0, 0]
+            pb = gpl[k - g0, 1]
+            pc = gpl[k - g0, 2]
+            step0 = a0 << SUBPIXEL_BITS
+            step1 = a1 << SUBPIXEL_BITS
+            step2 = a2 << SUBPIXEL_BITS
+            tid = np.int32(t + id_base)
+            if mode == 0 and px1 - px0 >= span_min:
+                # the covered span of each row (per sample) follows exactly from the three edge
+                # functions (_span); its samples need only the depth test
+                n = px1 - px0 + 1
+                for py in range(py0, py1 + 1):
+                    r0, r1, r2 = _row_edges(a0, b0_, c0, a1, b1_, c1, a2, b2_, c2, px0, py)
+                    row = (py - ty0) * tw - tx0 + px0
+                    for s in range(ns):
+                        k0, k1 = _span(r0 + e0s[s], step0, 0, n - 1)
+                        k0, k1 = _span(r1 + e1s[s], step1, k0, k1)
+                        k0, k1 = _span(r2 + e2s[s], step2, k0, k1)
+                        cx = sfx[s]
+                        dy = pb * (py + sfy[s])  # the depth below is summed in the per-sample path's order
+                        for k in range(k0, k1 + 1):
+                            d = np.float32(pa * (px0 + k + cx) + dy + pc)
+                            q = s * plane + row + k
+                            if d < zb[q]:
+                                zb[q] = d
+                                ib[q] = tid
+                continue
+            if mode == 0 and px1 - px0 < XOFF.shape[0] - 4 and (ns == 1 or px1 - px0 >= BOX_MIN_MULTI):
+                # narrower triangle: each sample plane's box rows in whole groups of 4 pixels,
+                # tested and written without branches so that the loop vectorizes (masked
+                # lanes, the pixels past the box included, keep their values)
+                n = px1 - px0 + 1
+                n4 = (n + 3) & ~3
+                for s in range(ns):
+                    xb = px0 + sfx[s]
+                    for py in range(py0, py1 + 1):
+                        r0, r1, r2 = _row_edges(a0, b0_, c0 + e0s[s], a1, b1_, c1 + e1s[s], a2, b2_,
+                                                c2 + e2s[s], px0, py)
+                        row = s * plane + (py - ty0) * tw - tx0 + px0
+                        dy = pb * (py + sfy[s])
+                        zr = zb[row:row + n4]
+                        ir = ib[row:row + n4]
+                        for k in range(n4):
+                            inside = (((r0 + k * step0) | (r1 + k * step1) | (r2 + k * step2)) >= 0) & (k < n)
+                            d = np.float32(pa * (xb + XOFF[k]) + dy + pc)
+                            z = zr[k]
+                            c = inside & (d < z)
+                            zr[k] = d if c else z
+                            ir[k] = tid if c else ir[k]
+                continue
+            for py in range(py0, py1 + 1):
+                r0, r1, r2 = _row_edges(a0, b0_, c0, a1, b1_, c1, a2, b2_, c2, px0, py)
+                row = (py - ty0) * tw - tx0
+                for px in range(px0, px1 + 1):
+                    for s in range(ns):
+                        e0 = r0 + e0s[s]
+                        e1 = r1 + e1s[s]
+                        e2 = r2 + e2s[s]
+                        if (e0 | e1 | e2) >= 0:
+                            q = s * plane + row + px
+                            if mode == 2:
+                                ib[q] += 1
+                                continue
+                            d = np.float32(pa * (px + sfx[s]) + pb * (py + sfy[s]) + pc)
+                            if d < zb[q] or mode == 1:
+                                zb[q] = d
+                                ib[q] = tid
+                    r0 += step0
+                    r1 += step1
+                    r2 += step2
+    for yy in range(th):  # tile rows back into the framebuffer rows, the planes interleaved
+        o = (ty0 + yy) * stride + tx0 * ns
+        _interleave(zb, ib, yy * tw, plane, tw, ns, dflat, iflat, o)
+
+
 @pjit
 def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height, tsx, tsy, ntx,
                   sox, soy, sfx, sfy, mode, fresh, id_base, span_min, depth_buf, id_buf):
@@ -192,146 +342,5 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
     iflat = id_buf.reshape(-1)
     stride = depth_buf.shape[1] * ns
     for j in prange(ntiles):
-        tile = tile_order[j]
-        b0 = tile_start[tile]
-        b1 = tile_start[tile + 1]
-        if b0 == b1 and not fresh:
-            continue
-        tx0 = (tile % ntx) * tsx
-        ty0 = (tile // ntx) * tsy
-        tx1 = min(tx0 + tsx, width) - 1
-        ty1 = min(ty0 + tsy, height) - 1
-        tw = tx1 - tx0 + 1
-        th = ty1 - ty0 + 1
-        row_len = tw * ns
-        if b0 == b1:
-            for yy in range(th):
-                o = (ty0 + yy) * stride + tx0 * ns
-                for k in range(o, o + row_len):
-                    dflat[k] = 1.0
-                    iflat[k] = -1
-            continue
-        # tile-local buffers, one plane per sample: sample s of tile pixel (x, y) at
-        # s * plane + y * tw + x (+ 4: a box row's last group of 4 may pass the end)
-        plane = tw * th
-        zb = np.empty(plane * ns + 4, np.float32)
-        ib = np.empty(plane * ns + 4, np.int32)
-        zb[plane * ns:] = 1.0
-        if fresh:
-            zb[:] = 1.0
-            ib[:] = -1
-        else:
-            for yy in range(th):
-                o = (ty0 + yy) * stride + tx0 * ns
-                _deinterleave(dflat, iflat, o, zb, ib, yy * tw, plane, tw, ns)
-        e0s = np.empty(ns, np.int64)
-        e1s = np.empty(ns, np.int64)
-        e2s = np.empty(ns, np.int64)
-        gxy = np.empty((GATHER, 6), np.int32)
-        gpl = np.empty((GATHER, 3))
-        for g0 in range(b0, b1, GATHER):
-            g1 = min(g0 + GATHER, b1)
-            # gather the chunk's records first: independent loads, many cache misses in flight
-            # (a soup's bins reference records all over memory)
-            for k in range(g0, g1):
-                t = bins[k]
-                for q in range(6):
-                    gxy[k - g0, q] = rec_xy[t, q]
-                for q in range(3):
-                    gpl[k - g0, q] = rec_plane[t, q]
-            for k in range(g0, g1):
-                t = bins[k]
-                x0 = np.int64(gxy[k - g0, 0])
-                y0 = np.int64(gxy[k - g0, 1])
-                x1 = np.int64(gxy[k - g0, 2])
-                y1 = np.int64(gxy[k - g0, 3])
-                x2 = np.int64(gxy[k - g0, 4])
-                y2 = np.int64(gxy[k - g0, 5])
-                lo_x = min(x0, min(x1, x2))
-                hi_x = max(x0, max(x1, x2))
-                lo_y = min(y0, min(y1, y2))
-                hi_y = max(y0, max(y1, y2))
-                px0 = max(lo_x // SUBPIXEL, tx0)
-                px1 = min(hi_x // SUBPIXEL, tx1)
-                py0 = max(lo_y // SUBPIXEL, ty0)
-                py1 = min(hi_y // SUBPIXEL, ty1)
-                if px0 > px1 or py0 > py1:
-                    continue
-                a0, b0_, c0, a1, b1_, c1, a2, b2_, c2 = edge_functions(x0, y0, x1, y1, x2, y2)
-                for s in range(ns):
-                    e0s[s] = a0 * sox[s] + b0_ * soy[s]
-                    e1s[s] = a1 * sox[s] + b1_ * soy[s]
-                    e2s[s] = a2 * sox[s] + b2_ * soy[s]
-                pa = gpl[k - g0, 0]
-                pb = gpl[k - g0, 1]
-                pc = gpl[k - g0, 2]
-                step0 = a0 << SUBPIXEL_BITS
-                step1 = a1 << SUBPIXEL_BITS
-                step2 = a2 << SUBPIXEL_BITS
-                tid = np.int32(t + id_base)
-                if mode == 0 and px1 - px0 >= span_min:
-                    # the covered span of each row (per sample) follows exactly from the three edge
-                    # functions (_span); its samples need only the depth test
-                    n = px1 - px0 + 1
-                    for py in range(py0, py1 + 1):
-                        r0, r1, r2 = _row_edges(a0, b0_, c0, a1, b1_, c1, a2, b2_, c2, px0, py)
-                        row = (py - ty0) * tw - tx0 + px0
-                        for s in range(ns):
-                            k0, k1 = _span(r0 + e0s[s], step0, 0, n - 1)
-                            k0, k1 = _span(r1 + e1s[s], step1, k0, k1)
-                            k0, k1 = _span(r2 + e2s[s], step2, k0, k1)
-                            cx = sfx[s]
-                            dy = pb * (py + sfy[s])  # the depth below is summed in the per-sample path's order
-                            for k in range(k0, k1 + 1):
-                                d = np.float32(pa * (px0 + k + cx) + dy + pc)
-                                q = s * plane + row + k
-                                if d < zb[q]:
-                                    zb[q] = d
-                                    ib[q] = tid
-                    continue
-                if mode == 0 and px1 - px0 < XOFF.shape[0] - 4 and (ns == 1 or px1 - px0 >= BOX_MIN_MULTI):
-                    # narrower triangle: each sample plane's box rows in whole groups of 4 pixels,
-                    # tested and written without branches so that the loop vectorizes (masked
-                    # lanes, the pixels past the box included, keep their values)
-                    n = px1 - px0 + 1
-                    n4 = (n + 3) & ~3
-                    for s in range(ns):
-                        xb = px0 + sfx[s]
-                        for py in range(py0, py1 + 1):
-                            r0, r1, r2 = _row_edges(a0, b0_, c0 + e0s[s], a1, b1_, c1 + e1s[s], a2, b2_,
-                                                    c2 + e2s[s], px0, py)
-                            row = s * plane + (py - ty0) * tw - tx0 + px0
-                            dy = pb * (py + sfy[s])
-                            zr = zb[row:row + n4]
-                            ir = ib[row:row + n4]
-                            for k in range(n4):
-                                inside = (((r0 + k * step0) | (r1 + k * step1) | (r2 + k * step2)) >= 0) & (k < n)
-                                d = np.float32(pa * (xb + XOFF[k]) + dy + pc)
-                                z = zr[k]
-                                c = inside & (d < z)
-                                zr[k] = d if c else z
-                                ir[k] = tid if c else ir[k]
-                    continue
-                for py in range(py0, py1 + 1):
-                    r0, r1, r2 = _row_edges(a0, b0_, c0, a1, b1_, c1, a2, b2_, c2, px0, py)
-                    row = (py - ty0) * tw - tx0
-                    for px in range(px0, px1 + 1):
-                        for s in range(ns):
-                            e0 = r0 + e0s[s]
-                            e1 = r1 + e1s[s]
-                            e2 = r2 + e2s[s]
-                            if (e0 | e1 | e2) >= 0:
-                                q = s * plane + row + px
-                                if mode == 2:
-                                    ib[q] += 1
-                                    continue
-                                d = np.float32(pa * (px + sfx[s]) + pb * (py + sfy[s]) + pc)
-                                if d < zb[q] or mode == 1:
-                                    zb[q] = d
-                                    ib[q] = tid
-                        r0 += step0
-                        r1 += step1
-                        r2 += step2
-        for yy in range(th):  # tile rows back into the framebuffer rows, the planes interleaved
-            o = (ty0 + yy) * stride + tx0 * ns
-            _interleave(zb, ib, yy * tw, plane, tw, ns, dflat, iflat, o)
+        _raster_tile(tile_order[j], rec_xy, rec_plane, bins, tile_start, width, height, tsx, tsy, ntx, sox, soy,
+                     sfx, sfy, mode, fresh, id_base, span_min, dflat, iflat, stride)
