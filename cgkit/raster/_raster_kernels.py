@@ -94,7 +94,7 @@ SPAN_MIN = 128
 BOX_MIN_MULTI = 2
 
 #: 0.0, 1.0, 2.0, ...: pixel offsets within a box row, as floats, for the branch-free
-#: path (box rows of at most ``XOFF.shape[0] - 4`` pixels take it).
+#: path (its boxes are narrower than SPAN_MIN, padded to whole groups of 4).
 XOFF = np.arange(SPAN_MIN + 4, dtype=np.float64)
 
 
@@ -105,7 +105,7 @@ def _interleave(zb, ib, src, plane, n, ns, dflat, iflat, o):
         for k in range(n):
             dflat[o + k] = zb[src + k]
             iflat[o + k] = ib[src + k]
-    elif ns == 4:  # the common case, with a constant stride (the loop vectorizes)
+    elif ns == 4:  # the common case, a constant stride (10k sphere at 4096^2 4x: pass 309 -> 285 ms)
         for k in range(n):
             for s in range(4):
                 dflat[o + 4 * k + s] = zb[s * plane + src + k]
@@ -164,7 +164,7 @@ def _span(r, step, k0, k1):
 
 @jit
 def _raster_tile(tile, rec_xy, rec_plane, bins, tile_start, width, height, tsx, tsy, ntx, sox, soy, sfx, sfy,
-                 mode, fresh, id_base, span_min, dflat, iflat, stride):
+                 mode, fresh, id_base, dflat, iflat, stride):
     """One tile of :func:`raster_kernel` (a function of its own, compiled once: the parallel
     loop's analysis passes need not look into it, which keeps the kernel's compile time down)."""
     ns = sox.shape[0]
@@ -187,11 +187,11 @@ def _raster_tile(tile, rec_xy, rec_plane, bins, tile_start, width, height, tsx, 
                 iflat[k] = -1
         return
     # tile-local buffers, one plane per sample: sample s of tile pixel (x, y) at
-    # s * plane + y * tw + x (+ 4: a box row's last group of 4 may pass the end)
+    # s * plane + y * tw + x (+ 4: a box row's last group of 4 may pass the end;
+    # those lanes are masked, read and written back unchanged)
     plane = tw * th
     zb = np.empty(plane * ns + 4, np.float32)
     ib = np.empty(plane * ns + 4, np.int32)
-    zb[plane * ns:] = 1.0
     if fresh:
         zb[:] = 1.0
         ib[:] = -1
@@ -244,7 +244,7 @@ def _raster_tile(tile, rec_xy, rec_plane, bins, tile_start, width, height, tsx, 
             step1 = a1 << SUBPIXEL_BITS
             step2 = a2 << SUBPIXEL_BITS
             tid = np.int32(t + id_base)
-            if mode == 0 and px1 - px0 >= span_min:
+            if mode == 0 and px1 - px0 >= SPAN_MIN:
                 # the covered span of each row (per sample) follows exactly from the three edge
                 # functions (_span); its samples need only the depth test
                 n = px1 - px0 + 1
@@ -264,7 +264,7 @@ def _raster_tile(tile, rec_xy, rec_plane, bins, tile_start, width, height, tsx, 
                                 zb[q] = d
                                 ib[q] = tid
                 continue
-            if mode == 0 and px1 - px0 < XOFF.shape[0] - 4 and (ns == 1 or px1 - px0 >= BOX_MIN_MULTI):
+            if mode == 0 and (ns == 1 or px1 - px0 >= BOX_MIN_MULTI):
                 # narrower triangle: each sample plane's box rows in whole groups of 4 pixels,
                 # tested and written without branches so that the loop vectorizes (masked
                 # lanes, the pixels past the box included, keep their values)
@@ -314,7 +314,7 @@ def _raster_tile(tile, rec_xy, rec_plane, bins, tile_start, width, height, tsx, 
 
 @pjit
 def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height, tsx, tsy, ntx,
-                  sox, soy, sfx, sfy, mode, fresh, id_base, span_min, depth_buf, id_buf):
+                  sox, soy, sfx, sfy, mode, fresh, id_base, depth_buf, id_buf):
     """Visibility pass: per tile, rasterize its bin into a tile-local z-buffer.
 
     ``depth_buf`` (H, W, S) float32 and ``id_buf`` (H, W, S) int32 hold the
@@ -329,7 +329,7 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
     empty bin) starts from the clear values (depth 1, id -1) and is written.
 
     Three ways through a triangle's box, all with the same per-sample values:
-    in z-buffer mode, boxes from ``span_min`` px wide walk each row's exact
+    in z-buffer mode, boxes from ``SPAN_MIN`` px wide walk each row's exact
     span per sample (:func:`_span`); narrower ones test every sample of their
     box rows without branches, one sample plane at a time (with several
     samples, boxes under ``BOX_MIN_MULTI`` px and the other modes take the
@@ -343,4 +343,4 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
     stride = depth_buf.shape[1] * ns
     for j in prange(ntiles):
         _raster_tile(tile_order[j], rec_xy, rec_plane, bins, tile_start, width, height, tsx, tsy, ntx, sox, soy,
-                     sfx, sfy, mode, fresh, id_base, span_min, dflat, iflat, stride)
+                     sfx, sfy, mode, fresh, id_base, dflat, iflat, stride)

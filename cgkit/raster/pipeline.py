@@ -30,7 +30,7 @@ from .reconstruct import resolve
 from .samples import sample_pattern
 from .setup import MAX_RESOLUTION, triangle_setup, vertex_stage
 from .shading import shade_draw
-from .visibility import binning_for, painter_order, visibility_pass
+from .visibility import binning_for, painter_order, tile_shape, visibility_pass
 from . import _fragment_kernels as F, scratch
 from ._setup_kernels import transform_kernel
 
@@ -242,12 +242,8 @@ def render(draws, *, width, height, samples=1, antialias="msaa", pattern="rotate
         check_choice("filter", filter, ("box", "tent", "gaussian"))
     if callable(filter) and filter_radius is None:
         raise ValueError("`filter_radius` is required with a callable `filter`")
-    if isinstance(tile_size, (tuple, list)):
-        if len(tile_size) != 2:
-            raise ValueError(f"`tile_size` must be an edge or a (width, height) pair; got {len(tile_size)} values")
-        tile_size = (as_positive_int("tile_size", tile_size[0]), as_positive_int("tile_size", tile_size[1]))
-    elif tile_size is not None:
-        tile_size = as_positive_int("tile_size", tile_size)
+    if tile_size is not None:
+        tile_size = tile_shape(tile_size, s)
     mode = "none" if s == 1 else antialias
     box = isinstance(filter, str) and filter == "box" and filter_radius is None
     with scratch.session() as sc:  # the temporaries that never leave the call, from reused buffers

@@ -23,6 +23,8 @@ import threading
 
 import numpy as np
 
+from .._validate import as_positive_int
+
 __all__ = ["scratch_limit", "set_scratch_limit", "release_scratch", "scratch_bytes", "session"]
 
 _DEFAULT_LIMIT = 512 * 2**20
@@ -38,11 +40,7 @@ def scratch_limit() -> int:
 def set_scratch_limit(nbytes: int) -> None:
     """Set the bytes of buffers each thread keeps between renders (0: none)."""
     global _limit
-    if isinstance(nbytes, bool) or not isinstance(nbytes, (int, np.integer)):
-        raise TypeError(f"`nbytes` must be an integer; got {type(nbytes).__name__}")
-    if nbytes < 0:
-        raise ValueError(f"`nbytes` must be >= 0; got {nbytes}")
-    _limit = int(nbytes)
+    _limit = as_positive_int("nbytes", nbytes, allow_zero=True)
     _trim(_free())
 
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._numba import num_threads
+from .._validate import as_positive_int
 from . import _raster_kernels as R
 from ._setup_kernels import SUBPIXEL
 from .setup import sample_arrays
@@ -45,12 +46,16 @@ def tile_size_for(samples):
 
 def tile_shape(tile_size, samples):
     """``(width, height)`` of the tiles: ``tile_size`` an edge (square tiles), a
-    ``(width, height)`` pair, or None for :func:`tile_size_for`."""
+    ``(width, height)`` pair, or None for :func:`tile_size_for`; raises a
+    ValueError or TypeError naming `tile_size` for anything else."""
     if tile_size is None:
         return tile_size_for(samples)
-    if isinstance(tile_size, tuple):
-        return (int(tile_size[0]), int(tile_size[1]))
-    return (int(tile_size), int(tile_size))
+    if isinstance(tile_size, (tuple, list)):
+        if len(tile_size) != 2:
+            raise ValueError(f"`tile_size` must be an edge or a (width, height) pair; got {len(tile_size)} values")
+        return (as_positive_int("tile_size", tile_size[0]), as_positive_int("tile_size", tile_size[1]))
+    t = as_positive_int("tile_size", tile_size)
+    return (t, t)
 
 
 def chunks_for(n):
@@ -153,9 +158,8 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     else:
         R.bin_fill_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, tsx, tsy, ntx, *lims, pos, bins)
     tile_order = _balanced_order(per_tile, num_threads())
-    span_min = R.SPAN_MIN
     R.raster_kernel(geometry.rec_xy, geometry.rec_plane, bins, tile_start, tile_order, w, h, tsx, tsy, ntx,
-                    sox, soy, sfx, sfy, _MODES[mode], bool(fresh), int(id_base), span_min, depth_buf, id_buf)
+                    sox, soy, sfx, sfy, _MODES[mode], bool(fresh), int(id_base), depth_buf, id_buf)
 
 
 def coverage_counts(geometry, offsets, width, height, *, tile_size=None):

@@ -83,6 +83,7 @@ def test_default_tiles_are_wide_and_hold_at_most_4096_samples_up_to_16_per_pixel
     assert tile_shape(None, 1) == tile_size_for(1)
     assert tile_shape(9, 4) == (9, 9)
     assert tile_shape((12, 3), 4) == (12, 3)
+    assert tile_shape([12, 3], 4) == (12, 3)
 
 
 @pytest.mark.parametrize("tile, match", [
@@ -93,6 +94,9 @@ def test_bad_tile_sizes_are_rejected(tile, match):
     clip, faces = _scene()
     with pytest.raises((ValueError, TypeError), match=match):
         rasterize(clip, faces, width=8, height=8, tile_size=tile)
+    g = triangle_setup(clip, faces, 8, 8)  # the pass itself, called directly, checks it too
+    with pytest.raises((ValueError, TypeError), match=match):
+        coverage_counts(g, sample_pattern(1), 8, 8, tile_size=tile)
 
 
 def _reference_zbuffer(geometry, offsets, w, h, state=None, id_base=0):
