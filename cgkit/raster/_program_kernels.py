@@ -216,11 +216,16 @@ def _full_color(t, px, py, kind, params, ie, rec_face, rec_map, rec_xy, faces, v
 
 
 @jit(inline="always")
-def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, rgb, ok, dd, lit, sp, bs):
+def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, sr, sg, sb, ok, dd, lit, sp, bs):
     """Colors of the cached record's fragments at ``(xs + k + cx, py)``, k < n, into
-    ``rgb[k]``, with the expressions of :func:`_cached_color` (bit-identical), in
-    branch-free loops the compiler vectorizes. ``ok[k]`` False where the fast
-    evaluation fails (the caller then takes the full path for that fragment)."""
+    ``(sr[k], sg[k], sb[k])``, with the expressions of :func:`_cached_color`
+    (bit-identical), in branch-free loops the compiler vectorizes. ``ok[k]`` False
+    where the fast evaluation fails (the caller then takes the full path for that
+    fragment).
+
+    What keeps the loops vectorized: one 1-D array per channel (stores into an
+    (n, 3) array, whose row stride is a run-time value, are not vectorized) and
+    ``&`` rather than ``and`` in ``ok`` (a short-circuit is a branch)."""
     x0, y0, d0, w0 = cache[0], cache[1], cache[2], cache[3]
     x1, y1, d1, w1 = cache[4], cache[5], cache[6], cache[7]
     x2, y2, d2, w2 = cache[8], cache[9], cache[10], cache[11]
@@ -239,15 +244,15 @@ def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, rgb, ok, dd, lit, sp
     if kind == DEPTH:
         for k in range(n):
             l0, l1, l2, _, _, _, qs = _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, ia, xs + k + cx, py)
-            ok[k] = qs > 0.0 and qs < np.inf
+            ok[k] = (qs > 0.0) & (qs < np.inf)
             depth = l0 * d0 + l1 * d1 + l2 * d2
-            rgb[k, 0] = depth
-            rgb[k, 1] = depth
-            rgb[k, 2] = depth
+            sr[k] = depth
+            sg[k] = depth
+            sb[k] = depth
         return
     for k in range(n):
         _, _, _, q0, q1, q2, qs = _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, ia, xs + k + cx, py)
-        ok[k] = qs > 0.0 and qs < np.inf
+        ok[k] = (qs > 0.0) & (qs < np.inf)
         iq = 1.0 / qs
         b0 = q0 * iq
         s1 = q1 * iq
@@ -261,9 +266,9 @@ def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, rgb, ok, dd, lit, sp
         if kind == NORMAL:
             sc = 0.5 / nn
             sc = sc if nn > 0.0 else 0.0
-            rgb[k, 0] = nx * sc + 0.5
-            rgb[k, 1] = ny * sc + 0.5
-            rgb[k, 2] = nz * sc + 0.5
+            sr[k] = nx * sc + 0.5
+            sg[k] = ny * sc + 0.5
+            sb[k] = nz * sc + 0.5
         else:
             ppx = b0 * p0x + b1 * p1x + b2 * p2x
             ppy = b0 * p0y + b1 * p1y + b2 * p2y
@@ -309,9 +314,9 @@ def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, rgb, ok, dd, lit, sp
             r = min(max(r, 0.0), 1.0)
             g = min(max(g, 0.0), 1.0)
             b = min(max(b, 0.0), 1.0)
-        rgb[k, 0] = r
-        rgb[k, 1] = g
-        rgb[k, 2] = b
+        sr[k] = r
+        sg[k] = g
+        sb[k] = b
 
 
 #: Runs of at least this many pixels are shaded by the span loops, shorter ones pixel by pixel.
@@ -326,7 +331,9 @@ def _shade_row(ids, x0, n, y, lo, hi, cx, py, rec_face, rec_map, rec_xy, faces, 
     runs of one record; ``clear`` (and -1) where nothing is drawn, pixels of other
     draw calls untouched."""
     # scratch allocated here, so that the compiler knows the span loops' arrays do not alias
-    rgb = np.empty((n, 3))
+    sr = np.empty(n)
+    sg = np.empty(n)
+    sb = np.empty(n)
     ok = np.empty(n, np.bool_)
     dd = np.empty(n)
     lit = np.empty(n)
@@ -349,17 +356,17 @@ def _shade_row(ids, x0, n, y, lo, hi, cx, py, rec_face, rec_map, rec_xy, faces, 
             r = t - lo
             fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
             if fast and m_ >= SPAN_RUN:
-                _span_colors(kind, params, ie, rec_map[r], cache, x, m_, py, cx, rgb, ok, dd, lit, sp, bs)
+                _span_colors(kind, params, ie, rec_map[r], cache, x, m_, py, cx, sr, sg, sb, ok, dd, lit, sp, bs)
             elif fast:  # a short run: per pixel, the same expressions
                 for k in range(m_):
-                    ok[k], rgb[k, 0], rgb[k, 1], rgb[k, 2] = _cached_color(kind, params, ie, rec_map[r], cache,
+                    ok[k], sr[k], sg[k], sb[k] = _cached_color(kind, params, ie, rec_map[r], cache,
                                                                            x + k + cx, py)
             else:
                 ok[:m_] = False
             for k in range(m_):
-                out[y, x + k, 0, 0] = rgb[k, 0]
-                out[y, x + k, 0, 1] = rgb[k, 1]
-                out[y, x + k, 0, 2] = rgb[k, 2]
+                out[y, x + k, 0, 0] = sr[k]
+                out[y, x + k, 0, 1] = sg[k]
+                out[y, x + k, 0, 2] = sb[k]
             for k in range(m_):
                 if not ok[k]:
                     cr, cg, cb = _full_color(r, x + k + cx, py, kind, params, ie, rec_face, rec_map, rec_xy, faces,
@@ -447,7 +454,9 @@ def _msaa_row(y, id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, rec_ma
     fc = np.empty(1, np.int64)
     dummy = np.empty((0, 3))
     cache = np.empty(_CACHE)
-    rgb = np.empty((w, 3))
+    sr = np.empty(w)
+    sg = np.empty(w)
+    sb = np.empty(w)
     ok = np.empty(w, np.bool_)
     dd = np.empty(w)
     lit = np.empty(w)
@@ -484,15 +493,15 @@ def _msaa_row(y, id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, rec_ma
             m = rec_map[r]
             fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
             if fast and n >= SPAN_RUN:
-                _span_colors(kind, params, ie, m, cache, x, n, y + cya, cxa, rgb, ok, dd, lit, sp, bs)
+                _span_colors(kind, params, ie, m, cache, x, n, y + cya, cxa, sr, sg, sb, ok, dd, lit, sp, bs)
             elif fast:
                 for k in range(n):
-                    ok[k], rgb[k, 0], rgb[k, 1], rgb[k, 2] = _cached_color(kind, params, ie, m, cache,
+                    ok[k], sr[k], sg[k], sb[k] = _cached_color(kind, params, ie, m, cache,
                                                                            x + k + cxa, y + cya)
             else:
                 ok[:n] = False
             for k in range(n):
-                cr, cg, cb = rgb[k, 0], rgb[k, 1], rgb[k, 2]
+                cr, cg, cb = sr[k], sg[k], sb[k]
                 if not ok[k]:
                     cr, cg, cb = _full_color(r, x + k + cxa, y + cya, kind, params, ie, rec_face, rec_map,
                                              rec_xy, faces, vscr, side_clip, side_map, hw, hh, normals,
