@@ -128,7 +128,7 @@ def cgkit_case(*, scene, width, height, samples):
 
     v, f, n = build_scene(scene)
     cam = camera_for(width, height)
-    release_scratch()  # each row fills its own buffer pool (in the warm-up render), as a fresh process would
+    release_scratch()  # each row fills its own buffer pools (in its first renders), as a fresh process would
 
     def run():
         fb = render_mesh(v, f, cam, width=width, height=height, samples=samples, mode="shaded", normals=n)
@@ -184,7 +184,7 @@ def memory_case():
         run()
         rise = (_read_status_kib("VmHWM") - base) * 1024
         scratch = sys.modules.get("cgkit.raster.scratch")  # buffers kept between renders (resident)
-        return rise, scratch.scratch_bytes() if scratch is not None else 0
+        return rise, scratch.scratch_bytes() + scratch.frame_pool_bytes() if scratch is not None else 0
     return measure
 
 
@@ -335,8 +335,9 @@ def main(argv=None):
                   notes="Medians of interleaved repeats (± half the max-min spread), each renderer in its "
                         "own process. Target: cgkit/GL <= 1.0 on every row, <= 0.5 at >= 1M triangles. "
                         "Peak: VmHWM rise during one render in the worker (previous output still alive); "
-                        "'cgkit scratch': cgkit's buffers for temporaries, kept between renders (resident "
-                        "before the call, like 'GL framebuffers': OpenGL's renderbuffers). 'coverage differs': share of "
+                        "'cgkit scratch': cgkit's buffers kept between renders, for temporaries and the "
+                        "framebuffer blocks (those of the frame still alive included; resident before the "
+                        "call, like 'GL framebuffers': OpenGL's renderbuffers). 'coverage differs': share of "
                         "pixels covered in one render only (anti-aliased edges count at 4x). "
                         f"{repeats} timed repeats after 1 warm-up per row.")
     cg, gl = ProcessRunner(), ProcessRunner()

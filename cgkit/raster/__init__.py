@@ -10,7 +10,8 @@ Entry points: :func:`render` (several :class:`DrawCall` into one
 :func:`render_mesh` (a mesh with a default normal / depth / shaded look).
 Built-in fragment programs (:mod:`cgkit.raster.programs`) are shaded inside
 the deferred kernel. A render's temporaries come from buffers kept between
-calls (:mod:`cgkit.raster.scratch`).
+calls, and its framebuffer arrays from blocks reused once no earlier frame
+refers to them (:mod:`cgkit.raster.scratch`).
 """
 
 from .framebuffer import Framebuffer
@@ -22,11 +23,13 @@ from .visibility import coverage_counts, visibility_pass
 from .pipeline import DrawCall, rasterize, render
 from .programs import FragmentProgram, depth_program, headlight_program, normal_program
 from .mesh_render import MODES, render_mesh
-from .scratch import release_scratch, scratch_bytes, scratch_limit, set_scratch_limit
+from .scratch import (frame_pool_bytes, frame_pool_limit, release_scratch, scratch_bytes, scratch_limit,
+                      set_frame_pool_limit, set_scratch_limit)
 
 __all__ = [
     "Framebuffer", "Fragments", "PATTERNS", "sample_pattern", "FILTERS", "resolve",
     "Geometry", "triangle_setup", "visibility_pass", "coverage_counts", "DrawCall", "rasterize", "render",
     "FragmentProgram", "depth_program", "headlight_program", "normal_program", "MODES", "render_mesh",
-    "release_scratch", "scratch_bytes", "scratch_limit", "set_scratch_limit",
+    "release_scratch", "scratch_bytes", "scratch_limit", "set_scratch_limit", "frame_pool_bytes", "frame_pool_limit",
+    "set_frame_pool_limit",
 ]

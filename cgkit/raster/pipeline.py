@@ -255,9 +255,11 @@ def _render(draws, w, h, s, offsets, visibility, clip_far, clear, ch, filter, fi
             alloc):
     """:func:`render` after validation; ``alloc`` makes the arrays that do not outlive the call."""
     # visibility pass, draw call after draw call, into shared sample buffers
-    # the first draw call's visibility pass writes every sample (clear values where empty)
-    depth_buf = np.empty((h, w, s), np.float32)
-    id_buf = np.empty((h, w, s), np.int32)
+    # the first draw call's visibility pass writes every sample (clear values where empty);
+    # the framebuffer's arrays come from blocks reused once no earlier frame refers to them
+    frame = scratch.frame_empty
+    depth_buf = frame((h, w, s), np.float32)
+    id_buf = frame((h, w, s), np.int32)
     if not draws:
         depth_buf[:] = 1.0
         id_buf[:] = -1
@@ -287,8 +289,8 @@ def _render(draws, w, h, s, offsets, visibility, clip_far, clear, ch, filter, fi
     # from the visibility buffer on access (and the MSAA depth comes from the program pass)
     lazy_ids = (single and isinstance(draws[0].fragment, FragmentProgram) and ch == FragmentProgram.channels
                 and mode in ("none", "msaa"))
-    depth = depth_buf[:, :, 0] if one else np.empty((h, w), np.float32)
-    tri = None if lazy_ids else np.empty((h, w), np.int32)
+    depth = depth_buf[:, :, 0] if one else frame((h, w), np.float32)
+    tri = None if lazy_ids else frame((h, w), np.int32)
     drw = None if single else np.empty((h, w), np.int32)  # one draw call: derived from tri on access
     # per-sample ids: for one draw call derived from the record ids on access
     sample_face = np.empty((0, 0, 0) if one or single else (h, w, s), np.int32)
@@ -306,9 +308,10 @@ def _render(draws, w, h, s, offsets, visibility, clip_far, clear, ch, filter, fi
     sample_color = None
     clear32 = clear.astype(np.float32)
     if mode == "msaa" and box:
-        target = np.zeros((h * w, ch), np.float32)
+        target = frame((h * w, ch), np.float32)
+        target[:] = 0.0
     else:  # every sample is written: a color by its draw call, the clear color where uncovered
-        target = np.empty((h, w, s, ch), np.float32)
+        target = frame((h, w, s, ch), np.float32)
         if not draws or mode == "msaa":
             target[:] = clear32
     for k, (d, g) in enumerate(zip(draws, geoms)):

@@ -1,4 +1,5 @@
-"""Buffers kept between renders: reused for temporaries only, never aliasing an output."""
+"""Buffers kept between renders: temporaries reused at once, framebuffer blocks only once no
+array made from them is alive; never aliasing an output that is still in use."""
 
 import threading
 
@@ -6,8 +7,9 @@ import numpy as np
 import pytest
 
 from cgkit.mesh import icosphere
-from cgkit.raster import (DrawCall, headlight_program, rasterize, release_scratch, render, render_mesh,
-                          scratch_bytes, scratch_limit, set_scratch_limit)
+from cgkit.raster import (DrawCall, frame_pool_bytes, frame_pool_limit, headlight_program, rasterize,
+                          release_scratch, render, render_mesh, scratch_bytes, scratch_limit, set_frame_pool_limit,
+                          set_scratch_limit)
 from cgkit.raster import scratch
 from cgkit.transform import Camera
 
@@ -16,9 +18,10 @@ from tests.raster._raster_reference import clip_from_screen
 
 @pytest.fixture(autouse=True)
 def _default_limit():
-    limit = scratch_limit()
+    limit, frames = scratch_limit(), frame_pool_limit()
     yield
     set_scratch_limit(limit)
+    set_frame_pool_limit(frames)
 
 
 def _mesh_render(subdiv, samples, eye=(0.0, 0.4, 3.0)):
@@ -134,10 +137,11 @@ def test_threads_keep_separate_pools():
             np.testing.assert_array_equal(c, ref[n])
 
 
+@pytest.mark.parametrize("setter", [set_scratch_limit, set_frame_pool_limit])
 @pytest.mark.parametrize("value, exc", [(-1, ValueError), (1.5, TypeError), (True, TypeError), ("8", TypeError)])
-def test_bad_limits_are_rejected(value, exc):
+def test_bad_limits_are_rejected(setter, value, exc):
     with pytest.raises(exc, match="nbytes"):
-        set_scratch_limit(value)
+        setter(value)
 
 
 def test_shaded_program_draws_use_the_pool_too():
@@ -150,3 +154,82 @@ def test_shaded_program_draws_use_the_pool_too():
     assert scratch_bytes() > 0
     b = render([d], width=40, height=40).color
     np.testing.assert_array_equal(a, b)
+
+
+def _frame_arrays(fb):
+    """The framebuffer's arrays that may come from the frame pool (color, depth, sample buffers)."""
+    return [a for a in (fb.color, fb.depth, fb.sample_depth, fb.sample_color) if a is not None]
+
+
+def _assert_same(out, ref):
+    for k, v in ref.items():
+        if v is not None:
+            np.testing.assert_array_equal(out[k], v, err_msg=k)
+
+
+def _overlaps(fb, arrays):
+    return any(np.shares_memory(a, b) for a in _frame_arrays(fb) for b in arrays)
+
+
+@pytest.mark.parametrize("samples", [1, 4])
+def test_a_dropped_frame_gives_its_memory_to_the_next_render_of_its_size(samples):
+    release_scratch()
+    first = _mesh_render(3, samples)
+    ref = _outputs(first)
+    color_ptr = first.color.__array_interface__["data"][0]
+    second = _mesh_render(3, samples, eye=(1.0, -0.5, 2.5))  # the first is alive: new blocks
+    assert not _overlaps(second, _frame_arrays(first))
+    np.testing.assert_array_equal(first.color, ref["color"])
+    held = frame_pool_bytes()
+    assert held > 0
+    del first
+    third = _mesh_render(3, samples)  # the first one's blocks again, nothing new
+    assert third.color.__array_interface__["data"][0] == color_ptr
+    assert frame_pool_bytes() == held
+    assert not _overlaps(third, _frame_arrays(second))
+    out = _outputs(third)
+    _assert_same(out, ref)
+
+
+def test_a_view_kept_from_a_dropped_frame_keeps_its_memory():
+    release_scratch()
+    fb = _mesh_render(3, 1)
+    depth_rows = fb.depth[10:20]  # a view: its block stays in use
+    color_pixel = fb.color[30, 40]
+    kept = depth_rows.copy(), color_pixel.copy()
+    del fb
+    for eye in ((1.0, -0.5, 2.5), (0.0, 2.0, 2.0), (0.0, 0.4, 3.0)):
+        other = _mesh_render(3, 1, eye=eye)
+        assert not _overlaps(other, [depth_rows, color_pixel])
+    np.testing.assert_array_equal(depth_rows, kept[0])
+    np.testing.assert_array_equal(color_pixel, kept[1])
+
+
+def test_releasing_the_pools_keeps_frames_in_use_valid():
+    fb = _mesh_render(3, 4)
+    ref = _outputs(fb)
+    release_scratch()
+    assert frame_pool_bytes() == 0 and scratch_bytes() == 0
+    for _ in range(2):
+        _mesh_render(3, 4, eye=(1.0, -0.5, 2.5))
+    out = _outputs(fb)
+    _assert_same(out, ref)
+
+
+def test_the_frame_pool_stays_within_its_limit():
+    release_scratch()
+    fb = _mesh_render(3, 1)
+    one_frame = frame_pool_bytes()
+    assert one_frame >= fb.color.nbytes + fb.depth.nbytes
+    ref = _outputs(fb)
+    set_frame_pool_limit(0)
+    assert frame_pool_bytes() == 0
+    np.testing.assert_array_equal(_mesh_render(3, 1).color, ref["color"])
+    assert frame_pool_bytes() == 0
+    np.testing.assert_array_equal(fb.color, ref["color"])  # the frame in use keeps its memory
+    del fb
+    set_frame_pool_limit(one_frame + one_frame // 2)  # room for one frame, not two
+    frames = [_mesh_render(3, 1) for _ in range(3)]
+    assert 0 < frame_pool_bytes() <= one_frame + one_frame // 2
+    for f in frames:
+        np.testing.assert_array_equal(f.color, ref["color"])
