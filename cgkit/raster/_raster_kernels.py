@@ -98,6 +98,26 @@ BOX_MIN_MULTI = 2
 XOFF = np.arange(SPAN_MIN + 4, dtype=np.float64)
 
 
+#: Hierarchical z: width in pixels of the tile blocks whose farthest depth is kept. In
+#: z-buffer mode a triangle whose nearest possible depth over its box is no nearer than
+#: every block it touches cannot pass the depth test anywhere and is skipped.
+HIZ_BLOCK = 16
+
+
+@jit(inline="always")
+def _block_zmax(zb, b, tw, th, plane, ns):
+    """The farthest depth held in block ``b`` of a tile's sample planes."""
+    x0 = b * HIZ_BLOCK
+    x1 = min(x0 + HIZ_BLOCK, tw)
+    m = np.float32(-np.inf)
+    for s in range(ns):
+        for yy in range(th):
+            o = s * plane + yy * tw
+            for x in range(x0, x1):
+                m = max(m, zb[o + x])
+    return np.float64(m)
+
+
 @jit(inline="always")
 def _interleave(zb, ib, src, plane, n, ns, dflat, iflat, o):
     """Pixels ``src .. src + n - 1`` of the sample planes into framebuffer row ``o`` (samples adjacent)."""
@@ -202,6 +222,24 @@ def _raster_tile(tile, rec_xy, rec_plane, bins, tile_start, width, height, tsx, 
     e0s = np.empty(ns, np.int64)
     e1s = np.empty(ns, np.int64)
     e2s = np.empty(ns, np.int64)
+    # hierarchical z (z-buffer mode): each block's farthest depth, refreshed after every
+    # gathered chunk for the blocks its triangles touched
+    hiz = mode == 0
+    nbx = (tw + HIZ_BLOCK - 1) // HIZ_BLOCK
+    bzmax = np.empty(nbx)
+    dirty = np.zeros(nbx, np.bool_)
+    if hiz:
+        for bb in range(nbx):
+            bzmax[bb] = 1.0 if fresh else _block_zmax(zb, bb, tw, th, plane, ns)
+    sx_lo = sfx[0]
+    sx_hi = sfx[0]
+    sy_lo = sfy[0]
+    sy_hi = sfy[0]
+    for s in range(1, ns):
+        sx_lo = min(sx_lo, sfx[s])
+        sx_hi = max(sx_hi, sfx[s])
+        sy_lo = min(sy_lo, sfy[s])
+        sy_hi = max(sy_hi, sfy[s])
     gxy = np.empty((GATHER, 6), np.int32)
     gpl = np.empty((GATHER, 3))
     for g0 in range(b0, b1, GATHER):
@@ -232,14 +270,33 @@ def _raster_tile(tile, rec_xy, rec_plane, bins, tile_start, width, height, tsx, 
             py1 = min(hi_y // SUBPIXEL, ty1)
             if px0 > px1 or py0 > py1:
                 continue
+            pa = gpl[k - g0, 0]
+            pb = gpl[k - g0, 1]
+            pc = gpl[k - g0, 2]
+            if hiz:
+                bx0 = (px0 - tx0) // HIZ_BLOCK
+                bx1 = (px1 - tx0) // HIZ_BLOCK
+                zfar = bzmax[bx0]
+                for bb in range(bx0 + 1, bx1 + 1):
+                    zfar = max(zfar, bzmax[bb])
+                # the plane's minimum over the box's sample positions, less a bound on the
+                # rounding of the depth expressions below (each at most a few ulps of the
+                # sum of the magnitudes): no sample of the box gets a depth below it
+                xl = px0 + sx_lo
+                xh = px1 + sx_hi
+                yl = py0 + sy_lo
+                yh = py1 + sy_hi
+                near = pc + min(pa * xl, pa * xh) + min(pb * yl, pb * yh)
+                slack = 1e-14 * (abs(pa) * max(abs(xl), abs(xh)) + abs(pb) * max(abs(yl), abs(yh)) + abs(pc))
+                if near - slack >= zfar:
+                    continue
+                for bb in range(bx0, bx1 + 1):
+                    dirty[bb] = True
             a0, b0_, c0, a1, b1_, c1, a2, b2_, c2 = edge_functions(x0, y0, x1, y1, x2, y2)
             for s in range(ns):
                 e0s[s] = a0 * sox[s] + b0_ * soy[s]
                 e1s[s] = a1 * sox[s] + b1_ * soy[s]
                 e2s[s] = a2 * sox[s] + b2_ * soy[s]
-            pa = gpl[k - g0, 0]
-            pb = gpl[k - g0, 1]
-            pc = gpl[k - g0, 2]
             step0 = a0 << SUBPIXEL_BITS
             step1 = a1 << SUBPIXEL_BITS
             step2 = a2 << SUBPIXEL_BITS
@@ -307,6 +364,11 @@ def _raster_tile(tile, rec_xy, rec_plane, bins, tile_start, width, height, tsx, 
                     r0 += step0
                     r1 += step1
                     r2 += step2
+        if hiz and g1 < b1:  # (after the last chunk nothing reads them)
+            for bb in range(nbx):
+                if dirty[bb]:
+                    bzmax[bb] = _block_zmax(zb, bb, tw, th, plane, ns)
+                    dirty[bb] = False
     for yy in range(th):  # tile rows back into the framebuffer rows, the planes interleaved
         o = (ty0 + yy) * stride + tx0 * ns
         _interleave(zb, ib, yy * tw, plane, tw, ns, dflat, iflat, o)
@@ -334,6 +396,14 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
     box rows without branches, one sample plane at a time (with several
     samples, boxes under ``BOX_MIN_MULTI`` px and the other modes take the
     per-sample loop). Hence the tile buffers hold one plane per sample.
+
+    Hierarchical z (z-buffer mode): each ``HIZ_BLOCK``-pixel-wide block of a
+    tile keeps the farthest depth it holds, refreshed after every chunk of
+    ``GATHER`` records for the blocks the chunk touched (stale values are only
+    too far, so they skip less). A triangle whose depth plane, over its box's
+    sample positions and less a bound on the rounding, is no nearer than that
+    of every block it touches is skipped: none of its samples could pass the
+    strict test. Soup of 1M at 4096^2: pass 1360 -> 810 ms; spheres unchanged.
     """
     ns = sox.shape[0]
     ntiles = tile_order.shape[0]

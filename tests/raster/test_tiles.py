@@ -172,3 +172,62 @@ def test_a_second_draw_call_is_tested_against_the_first_like_the_brute_force_zbu
         visibility_pass(g2, g2.order, offsets, depth, ids, g1.n_records, tile_size=tile)
         np.testing.assert_array_equal(ids, ref[1], err_msg=str(tile))
         np.testing.assert_array_equal(depth, ref[0], err_msg=str(tile))
+
+
+def _occluded_scene(w, h, seed=11):
+    """A constant-depth quad over the left 60% of the screen, drawn first, then triangles
+    behind it, at exactly its depth (ties), a hair in front of it, tilted through it and
+    straddling its right edge (their right part uncovered): the cases a hierarchical-z
+    skip must get right."""
+    rng = np.random.default_rng(seed)
+    zq = 0.4
+    qx = 0.6 * w
+    xy = [[-5, -5], [qx, -5], [qx, h + 5], [-5, -5], [qx, h + 5], [-5, h + 5]]
+    depth = [zq] * 6
+    n = 240
+    c = rng.uniform([0, 0], [w, h], (n, 1, 2))
+    tri = c + rng.uniform(2.0, 30.0, (n, 1, 1)) * rng.normal(size=(n, 3, 2))
+    kind = np.arange(n) % 4
+    hair = zq - rng.choice([2e-8, 4e-8, 6e-8], n)  # 1 or 2 float32 ulps nearer once stored, or none
+    d = np.where(kind == 0, rng.uniform(zq, 0.95, n),  # behind (or at) the quad
+                 np.where(kind == 1, zq, np.where(kind == 2, hair, zq)))[:, None]
+    d = np.repeat(d, 3, axis=1)
+    tilt = kind == 3  # through the quad's depth: one vertex in front, two behind
+    d[tilt] = zq + np.array([-0.05, 0.04, 0.06])
+    xy = np.concatenate([np.array(xy, float), tri.reshape(-1, 2)])
+    depth = np.concatenate([np.array(depth, float), d.reshape(-1)])
+    clip = clip_from_screen(xy, w, h, z=1 - 2 * depth)
+    faces = np.arange(len(xy)).reshape(-1, 3)
+    return clip, faces
+
+
+@pytest.mark.parametrize("samples", [1, 4, 9])
+def test_hierarchical_z_skips_only_triangles_that_cannot_pass(samples):
+    w, h = 300, 45
+    clip, faces = _occluded_scene(w, h)
+    offsets = sample_pattern(samples)
+    g = triangle_setup(clip, faces, w, h)
+    ref_depth, ref_ids = _reference_zbuffer(g, offsets, w, h)
+    late = ref_ids >= 2  # samples won by the triangles drawn after the quad
+    assert late.mean() > 0.2 and ((ref_ids >= 0) & (ref_ids < 2)).mean() > 0.2
+    assert np.unique(ref_ids[late]).size > 60  # tilted, a-hair-in-front and straddling ones
+    hair = np.flatnonzero((g.rec_face >= 2) & ((g.rec_face - 2) % 4 == 2))  # the records a hair in front
+    hair_won = np.isin(ref_ids, hair)
+    assert hair_won.mean() > 0.02 and (ref_depth[hair_won] < np.float32(0.4)).all()
+    for tile in (None, 16, (64, 45), (300, 8)):
+        depth = np.empty((h, w, samples), np.float32)
+        ids = np.empty((h, w, samples), np.int32)
+        visibility_pass(g, g.order, offsets, depth, ids, 0, tile_size=tile, fresh=True)
+        np.testing.assert_array_equal(ids, ref_ids, err_msg=str(tile))
+        np.testing.assert_array_equal(depth, ref_depth, err_msg=str(tile))
+    # the same triangles as a second draw call: the blocks start from the depths read back
+    g1 = triangle_setup(clip, faces[:2], w, h)
+    g2 = triangle_setup(clip, faces[2:], w, h)
+    ref = _reference_zbuffer(g2, offsets, w, h, _reference_zbuffer(g1, offsets, w, h), id_base=g1.n_records)
+    np.testing.assert_array_equal(ref[1], ref_ids)
+    depth = np.empty((h, w, samples), np.float32)
+    ids = np.empty((h, w, samples), np.int32)
+    visibility_pass(g1, g1.order, offsets, depth, ids, 0, fresh=True)
+    visibility_pass(g2, g2.order, offsets, depth, ids, g1.n_records)
+    np.testing.assert_array_equal(ids, ref[1])
+    np.testing.assert_array_equal(depth, ref[0])
