@@ -284,7 +284,9 @@ def run_row(cg, gl, table, scene, resolution, samples, repeats):
     kw = dict(scene=scene, width=w, height=h, samples=samples)
     cg.prepare("render", "benchmarks.bench_raster:cgkit_case", **kw)
     gl.prepare("render", "benchmarks.bench_raster:gl_case", **kw)
-    t = compare({"cgkit": Remote(cg, "render"), "opengl": Remote(gl, "render")}, repeats=repeats, warmup=1)
+    # two warm-up rounds: a render loop keeps the previous frame alive while drawing the next, so
+    # cgkit's frame pool reaches its steady state (two frames' blocks) on the second render
+    t = compare({"cgkit": Remote(cg, "render"), "opengl": Remote(gl, "render")}, repeats=repeats, warmup=2)
     # Agreement of the two renders just timed: fraction of pixels covered by one only.
     cg.prepare("summary", "benchmarks.bench_raster:summary_case")
     gl.prepare("summary", "benchmarks.bench_raster:summary_case")
@@ -339,7 +341,7 @@ def main(argv=None):
                         "framebuffer blocks (those of the frame still alive included; resident before the "
                         "call, like 'GL framebuffers': OpenGL's renderbuffers). 'coverage differs': share of "
                         "pixels covered in one render only (anti-aliased edges count at 4x). "
-                        f"{repeats} timed repeats after 1 warm-up per row.")
+                        f"{repeats} timed repeats after 2 warm-up rounds per row.")
     cg, gl = ProcessRunner(), ProcessRunner()
     try:
         for scene, res, samples in rows:
