@@ -20,12 +20,38 @@ def _script():
     return mod
 
 
+def _same_obj_text(made, shipped, unit):
+    """Line by line, token by token equal, except that a number may differ by one unit in
+    its last written decimal: a value the script rounds can sit at a rounding tie, and
+    its last bit depends on the machine's floating-point paths (the teapot's
+    2.1359375 written as 2.135937 on one machine and 2.135938 on another)."""
+    a, b = made.splitlines(), shipped.splitlines()
+    assert len(a) == len(b)
+    for i, (la, lb) in enumerate(zip(a, b)):
+        if la == lb:
+            continue
+        ta, tb = la.split(), lb.split()
+        assert len(ta) == len(tb) and ta[0] == tb[0] and ta[0] in ("v", "vn", "vt"), (i, la, lb)
+        for x, y in zip(ta[1:], tb[1:]):
+            assert x == y or abs(float(x) - float(y)) <= 1.001 * unit, (i, la, lb)
+
+
 def test_shipped_meshes_equal_script_output(tmp_path):
-    written = _script().main([str(tmp_path)])
+    script = _script()
+    written = script.main([str(tmp_path)])
     names = sorted(p.name for p in written)
     assert names == sorted(p.name for p in MESHES.glob("*.obj"))
     for name in names:
-        assert (tmp_path / name).read_bytes() == (MESHES / name).read_bytes(), name
+        _same_obj_text((tmp_path / name).read_text(), (MESHES / name).read_text(), 10.0 ** -script.DECIMALS)
+
+
+def test_the_shipped_mesh_comparison_allows_only_a_last_digit_tie():
+    unit = 1e-6
+    _same_obj_text("v 1 2.135938 0\nf 1/1/1 2/2/2 3/3/3\n", "v 1 2.135937 0\nf 1/1/1 2/2/2 3/3/3\n", unit)
+    for made in ("v 1 2.135939 0\nf 1/1/1 2/2/2 3/3/3\n", "v 1 2.135937 0\nf 1/1/1 2/2/2 4/3/3\n",
+                 "v 1 2.135937 0\n"):
+        with pytest.raises(AssertionError):
+            _same_obj_text(made, "v 1 2.135937 0\nf 1/1/1 2/2/2 3/3/3\n", unit)
 
 
 @pytest.mark.parametrize("name", sorted(p.name for p in MESHES.glob("*.obj")))
