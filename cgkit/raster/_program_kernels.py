@@ -359,8 +359,8 @@ def _shade_row(ids, x0, n, y, lo, hi, cx, py, rec_face, rec_map, rec_xy, faces, 
                 _span_colors(kind, params, ie, rec_map[r], cache, x, m_, py, cx, sr, sg, sb, ok, dd, lit, sp, bs)
             elif fast:  # a short run: per pixel, the same expressions
                 for k in range(m_):
-                    ok[k], sr[k], sg[k], sb[k] = _cached_color(kind, params, ie, rec_map[r], cache,
-                                                                           x + k + cx, py)
+                    ok[k], sr[k], sg[k], sb[k] = _cached_color(kind, params, ie, rec_map[r], cache, x + k + cx,
+                                                               py)
             else:
                 ok[:m_] = False
             for k in range(m_):
@@ -496,8 +496,8 @@ def _msaa_row(y, id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, rec_ma
                 _span_colors(kind, params, ie, m, cache, x, n, y + cya, cxa, sr, sg, sb, ok, dd, lit, sp, bs)
             elif fast:
                 for k in range(n):
-                    ok[k], sr[k], sg[k], sb[k] = _cached_color(kind, params, ie, m, cache,
-                                                                           x + k + cxa, y + cya)
+                    ok[k], sr[k], sg[k], sb[k] = _cached_color(kind, params, ie, m, cache, x + k + cxa,
+                                                               y + cya)
             else:
                 ok[:n] = False
             for k in range(n):

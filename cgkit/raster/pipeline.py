@@ -291,10 +291,10 @@ def _render(draws, w, h, s, offsets, visibility, clip_far, clear, ch, filter, fi
                 and mode in ("none", "msaa"))
     depth = depth_buf[:, :, 0] if one else frame((h, w), np.float32)
     tri = None if lazy_ids else frame((h, w), np.int32)
-    drw = None if single else np.empty((h, w), np.int32)  # one draw call: derived from tri on access
+    drw = None if single else frame((h, w), np.int32)  # one draw call: derived from tri on access
     # per-sample ids: for one draw call derived from the record ids on access
-    sample_face = np.empty((0, 0, 0) if one or single else (h, w, s), np.int32)
-    sample_draw = np.empty((h, w, s) if not one and len(geoms) > 1 else (0, 0, 0), np.int32)
+    sample_face = frame((0, 0, 0) if one or single else (h, w, s), np.int32)
+    sample_draw = frame((h, w, s) if not one and len(geoms) > 1 else (0, 0, 0), np.int32)
     if not lazy_ids:
         if single:
             rec_face = geoms[0].rec_face

@@ -16,8 +16,8 @@ alive any more (CPython's reference count of the block says so exactly). A
 frame that is kept stays untouched; a frame that is dropped gives its memory
 to a later render of the same size. This matters on a virtual machine that
 hands freed memory back to its host: a 201 MB array allocated and filled
-after the process had been idle for a second took 150-180 ms, against
-25 ms when the memory was reused at once.
+after the process had been idle for 1-3 s took 150-320 ms (two runs),
+against 21-25 ms for a retained one and 25-31 ms fresh without the idle.
 
 Temporaries: at most :func:`scratch_limit` bytes per thread (default
 512 MiB; larger buffers are allocated and dropped as before). Framebuffer
@@ -107,6 +107,13 @@ def _trim(free):
         total -= free.pop().nbytes
 
 
+def _layout(shape, dtype):
+    """``(shape tuple, dtype, bytes)`` of an array request."""
+    dtype = np.dtype(dtype)
+    shape = (shape,) if np.ndim(shape) == 0 else tuple(shape)
+    return shape, dtype, int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
+
+
 def _frames() -> list:
     frames = getattr(_local, "frames", None)
     if frames is None:
@@ -145,9 +152,7 @@ def frame_empty(shape, dtype=np.float64):
     """An uninitialized array like ``np.empty(shape, dtype)`` that may outlive the render:
     from a retained block no live array refers to (the smallest one large enough, at
     most twice the size), or from a new block, retained while the pool has room."""
-    dtype = np.dtype(dtype)
-    shape = (shape,) if np.ndim(shape) == 0 else tuple(shape)
-    nbytes = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
+    shape, dtype, nbytes = _layout(shape, dtype)
     frames = _frames()
     if not _frame_limit:
         frames.clear()  # the limit was lowered to 0 on another thread
@@ -176,9 +181,7 @@ class Session:
     def empty(self, shape, dtype=np.float64):
         """An uninitialized array like ``np.empty(shape, dtype)``, from a pooled buffer
         (the smallest one large enough), or new."""
-        dtype = np.dtype(dtype)
-        shape = (shape,) if np.ndim(shape) == 0 else tuple(shape)
-        nbytes = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
+        shape, dtype, nbytes = _layout(shape, dtype)
         free = _free()
         buf = None
         if nbytes and _limit:
