@@ -215,6 +215,249 @@ def _full_color(t, px, py, kind, params, ie, rec_face, rec_map, rec_xy, faces, v
     return _shade(kind, params, ie, normals, positions, faces, fc[0], bary[0, 0], bary[0, 1], bary[0, 2], dep[0])
 
 
+#: One sample per pixel: runs from this many pixels are interpolated run by run
+#: (vectorized), the pixels of shorter ones one by one.
+LONG_RUN = 16
+
+#: Rows shaded in bands of consecutive rows, each band with its scratch.
+ROW_BANDS = 64
+
+#: Runs of at least this many pixels are shaded by the span loops, shorter ones pixel by pixel.
+SPAN_RUN = 6
+
+
+@jit(inline="always")
+def _row_runs(ids, n, rs, rt, jx):
+    """The runs of equal ids of ``ids[0 .. n - 1]``: run ``j`` starts at ``rs[j]`` and holds
+    ``rt[j]`` (``rs[nr] = n``), pixel ``i`` is in run ``jx[i]``; returns ``nr``. Branch-free."""
+    rs[0] = 0
+    rt[0] = ids[0]
+    jx[0] = np.uint64(0)
+    nr = 1
+    for i in range(1, n):
+        t = ids[i]
+        rs[nr] = i
+        rt[nr] = t
+        nr += np.int64(t != ids[i - 1])
+        jx[i] = np.uint64(nr - 1)
+    rs[nr] = n
+    return nr
+
+
+@jit(inline="always")
+def _gather_records(rt, nr, lo, hi, kind, rec_face, rec_map, faces, vscr, normals, positions, rm, rv, rc, rok):
+    """Fill ``rc[j]`` (the layout of :func:`_load_record`'s cache) for every run ``j`` whose
+    record lies in ``[lo, hi)``, level by level (record, face, vertices) so that the
+    loads of different runs are independent and their cache misses overlap; ``rok[j]``
+    as :func:`_load_record`'s result (False outside ``[lo, hi)``), ``rm[j]`` the map."""
+    for j in range(nr):
+        t = rt[j]
+        inr = (t >= lo) & (t < hi)
+        r = t - lo if inr else 0
+        f = rec_face[r]
+        m = rec_map[r]
+        rm[j] = m
+        rok[j] = inr & (m < 0) & (f >= 0)
+        rv[j, 0] = f if f >= 0 else 0
+    for j in range(nr):
+        f = rv[j, 0]
+        rv[j, 0] = faces[f, 0]
+        rv[j, 1] = faces[f, 1]
+        rv[j, 2] = faces[f, 2]
+    for j in range(nr):
+        a = rv[j, 0]
+        b = rv[j, 1]
+        c = rv[j, 2]
+        # the record's screen vertices: the face's, the last two swapped for map -2
+        s1 = b if rm[j] == -1 else c
+        s2 = c if rm[j] == -1 else b
+        for q in range(4):
+            rc[j, q] = vscr[a, q]
+            rc[j, 4 + q] = vscr[s1, q]
+            rc[j, 8 + q] = vscr[s2, q]
+        x0, y0, x1, y1, x2, y2 = rc[j, 0], rc[j, 1], rc[j, 4], rc[j, 5], rc[j, 8], rc[j, 9]
+        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+        rok[j] = rok[j] & (area != 0.0)
+        rc[j, 12] = 1.0 / area if area != 0.0 else 0.0
+        if kind != DEPTH:  # the attributes in the face's vertex order (the barycentrics are mapped back)
+            for q in range(3):
+                rc[j, 13 + q] = normals[a, q]
+                rc[j, 16 + q] = normals[b, q]
+                rc[j, 19 + q] = normals[c, q]
+                if kind == HEADLIGHT:
+                    rc[j, 22 + q] = positions[a, q]
+                    rc[j, 25 + q] = positions[b, q]
+                    rc[j, 28 + q] = positions[c, q]
+
+
+@jit(inline="always")
+def _interp_list(kind, rc, rm, rok, jx, sxl, nq, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz):
+    """Pixels ``sxl[0 .. nq - 1]`` of a row (uint64), each of run ``jx[x]`` whose record is
+    cached in ``rc``: ``ok`` (the run's record takes the fast path and so does the
+    fragment), and the depth into (sr, sg, sb) (DEPTH) or the interpolated normal (and
+    position, HEADLIGHT), with :func:`_cached_color`'s expressions (bit-identical).
+    One loop over the pixels, without branches: for the rows' short runs."""
+    for q in range(nq):
+        x = sxl[q]
+        j = jx[x]
+        x0, y0, d0, w0 = rc[j, 0], rc[j, 1], rc[j, 2], rc[j, 3]
+        x1, y1, d1, w1 = rc[j, 4], rc[j, 5], rc[j, 6], rc[j, 7]
+        x2, y2, d2, w2 = rc[j, 8], rc[j, 9], rc[j, 10], rc[j, 11]
+        l0, l1, l2, q0, q1, q2, qs = _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, rc[j, 12], np.int64(x) + cx, py)
+        ok[x] = rok[j] & (qs > 0.0) & (qs < np.inf)
+        if kind == DEPTH:
+            depth = l0 * d0 + l1 * d1 + l2 * d2
+            sr[x] = depth
+            sg[x] = depth
+            sb[x] = depth
+            continue
+        iq = 1.0 / qs
+        b0 = q0 * iq
+        s1 = q1 * iq
+        s2 = q2 * iq
+        # the face's vertices 1 and 2 from the record's s1, s2
+        wa = 1.0 if rm[j] == -1 else 0.0
+        wb = 1.0 - wa
+        b1 = wa * s1 + wb * s2
+        b2 = wa * s2 + wb * s1
+        anx[x] = b0 * rc[j, 13] + b1 * rc[j, 16] + b2 * rc[j, 19]
+        any_[x] = b0 * rc[j, 14] + b1 * rc[j, 17] + b2 * rc[j, 20]
+        anz[x] = b0 * rc[j, 15] + b1 * rc[j, 18] + b2 * rc[j, 21]
+        if kind == HEADLIGHT:
+            apx[x] = b0 * rc[j, 22] + b1 * rc[j, 25] + b2 * rc[j, 28]
+            apy[x] = b0 * rc[j, 23] + b1 * rc[j, 26] + b2 * rc[j, 29]
+            apz[x] = b0 * rc[j, 24] + b1 * rc[j, 27] + b2 * rc[j, 30]
+
+
+@jit(inline="always")
+def _interp_run(kind, rc, rm, j, i, n, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz):
+    """:func:`_interp_list` for the ``n`` pixels from ``i`` of run ``j`` (a fast-path
+    record), in a loop the compiler vectorizes."""
+    if i < 0:  # (never: tells the compiler the indices below are not negative)
+        return
+    x0, y0, d0, w0 = rc[j, 0], rc[j, 1], rc[j, 2], rc[j, 3]
+    x1, y1, d1, w1 = rc[j, 4], rc[j, 5], rc[j, 6], rc[j, 7]
+    x2, y2, d2, w2 = rc[j, 8], rc[j, 9], rc[j, 10], rc[j, 11]
+    ia = rc[j, 12]
+    if kind == DEPTH:
+        for k in range(n):
+            l0, l1, l2, _, _, _, qs = _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, ia, i + k + cx, py)
+            ok[i + k] = (qs > 0.0) & (qs < np.inf)
+            depth = l0 * d0 + l1 * d1 + l2 * d2
+            sr[i + k] = depth
+            sg[i + k] = depth
+            sb[i + k] = depth
+        return
+    n0x, n0y, n0z = rc[j, 13], rc[j, 14], rc[j, 15]
+    n1x, n1y, n1z = rc[j, 16], rc[j, 17], rc[j, 18]
+    n2x, n2y, n2z = rc[j, 19], rc[j, 20], rc[j, 21]
+    p0x, p0y, p0z = rc[j, 22], rc[j, 23], rc[j, 24]
+    p1x, p1y, p1z = rc[j, 25], rc[j, 26], rc[j, 27]
+    p2x, p2y, p2z = rc[j, 28], rc[j, 29], rc[j, 30]
+    wa = 1.0 if rm[j] == -1 else 0.0
+    wb = 1.0 - wa
+    headlight = kind == HEADLIGHT
+    for k in range(n):
+        _, _, _, q0, q1, q2, qs = _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, ia, i + k + cx, py)
+        ok[i + k] = (qs > 0.0) & (qs < np.inf)
+        iq = 1.0 / qs
+        b0 = q0 * iq
+        s1 = q1 * iq
+        s2 = q2 * iq
+        b1 = wa * s1 + wb * s2
+        b2 = wa * s2 + wb * s1
+        anx[i + k] = b0 * n0x + b1 * n1x + b2 * n2x
+        any_[i + k] = b0 * n0y + b1 * n1y + b2 * n2y
+        anz[i + k] = b0 * n0z + b1 * n1z + b2 * n2z
+        # (positions are interpolated for every kind, unused unless HEADLIGHT: a branch would
+        # keep the loop from vectorizing)
+        apx[i + k] = b0 * p0x + b1 * p1x + b2 * p2x
+        apy[i + k] = b0 * p0y + b1 * p1y + b2 * p2y
+        apz[i + k] = b0 * p0z + b1 * p1z + b2 * p2z
+
+
+@jit(inline="always")
+def _normal_rgb(nx, ny, nz, nn):
+    """The NORMAL program's color of normal ``n`` of length ``nn`` (branch-free, as :func:`_light`)."""
+    sc = 0.5 / nn
+    sc = sc if nn > 0.0 else 0.0
+    return nx * sc + 0.5, ny * sc + 0.5, nz * sc + 0.5
+
+
+@jit(inline="always")
+def _diffuse(nx, ny, nz, nn, lx, ly, lz, two_sided):
+    """The head-light's N.L term of normal ``n`` (length ``nn``) and light vector ``l``
+    (branch-free, as :func:`_light`)."""
+    ln = np.sqrt(lx * lx + ly * ly + lz * lz)
+    dv = (nx * lx + ny * ly + nz * lz) / (nn * ln)
+    dv = abs(dv) if two_sided else max(dv, 0.0)
+    return dv if (nn > 0.0 and ln > 0.0) else 0.0
+
+
+@jit(inline="always")
+def _specular_pass(params, ie, n, dd, lit, sp, bs, sr, sg, sb):
+    """The head-light's colors of ``n`` fragments from their N.L terms ``dd`` and
+    ``lit = ambient + diffuse * dd`` into (sr, sg, sb): the specular power by
+    repeated squaring (as :func:`_power`) as whole-span passes, then the color."""
+    if ie < 0:
+        for k in range(n):
+            sp[k] = dd[k] ** params[P_SHININESS]
+    else:
+        for k in range(n):
+            sp[k] = 1.0
+            bs[k] = dd[k]
+        e = ie
+        while e > 0:
+            if e & 1:
+                for k in range(n):
+                    sp[k] *= bs[k]
+            for k in range(n):
+                bs[k] *= bs[k]
+            e >>= 1
+    spec_w = params[P_SPECULAR]
+    c0 = params[P_COLOR]
+    c1 = params[P_COLOR + 1]
+    c2 = params[P_COLOR + 2]
+    clip = params[P_CLIP] != 0.0
+    for k in range(n):
+        spec = spec_w * sp[k] if dd[k] > 0.0 else 0.0
+        r = c0 * lit[k] + spec
+        g = c1 * lit[k] + spec
+        b = c2 * lit[k] + spec
+        if clip:
+            r = min(max(r, 0.0), 1.0)
+            g = min(max(g, 0.0), 1.0)
+            b = min(max(b, 0.0), 1.0)
+        sr[k] = r
+        sg[k] = g
+        sb[k] = b
+
+
+@jit(inline="always")
+def _light_span(kind, params, ie, n, sr, sg, sb, anx, any_, anz, apx, apy, apz, dd, lit, sp, bs):
+    """:func:`_light` of ``n`` pixels' interpolated normals (and positions) into (sr, sg, sb),
+    in branch-free loops the compiler vectorizes (bit-identical). The arrays are
+    indexed from 0 (the caller passes views), which the compiler knows is not
+    negative: no wraparound code in the loops."""
+    ex, ey, ez = params[P_EYE], params[P_EYE + 1], params[P_EYE + 2]
+    amb = params[P_AMBIENT]
+    dif = params[P_DIFFUSE]
+    two_sided = params[P_TWO_SIDED] != 0.0
+    for k in range(n):
+        nx = anx[k]
+        ny = any_[k]
+        nz = anz[k]
+        nn = np.sqrt(nx * nx + ny * ny + nz * nz)
+        if kind == NORMAL:
+            sr[k], sg[k], sb[k] = _normal_rgb(nx, ny, nz, nn)
+        else:
+            d = _diffuse(nx, ny, nz, nn, ex - apx[k], ey - apy[k], ez - apz[k], two_sided)
+            dd[k] = d
+            lit[k] = amb + dif * d
+    if kind == HEADLIGHT:
+        _specular_pass(params, ie, n, dd, lit, sp, bs, sr, sg, sb)
+
+
 @jit(inline="always")
 def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, sr, sg, sb, ok, dd, lit, sp, bs):
     """Colors of the cached record's fragments at ``(xs + k + cx, py)``, k < n, into
@@ -264,118 +507,115 @@ def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, sr, sg, sb, ok, dd, 
         nz = b0 * n0z + b1 * n1z + b2 * n2z
         nn = np.sqrt(nx * nx + ny * ny + nz * nz)
         if kind == NORMAL:
-            sc = 0.5 / nn
-            sc = sc if nn > 0.0 else 0.0
-            sr[k] = nx * sc + 0.5
-            sg[k] = ny * sc + 0.5
-            sb[k] = nz * sc + 0.5
+            sr[k], sg[k], sb[k] = _normal_rgb(nx, ny, nz, nn)
         else:
             ppx = b0 * p0x + b1 * p1x + b2 * p2x
             ppy = b0 * p0y + b1 * p1y + b2 * p2y
             ppz = b0 * p0z + b1 * p1z + b2 * p2z
-            lx = ex - ppx
-            ly = ey - ppy
-            lz = ez - ppz
-            ln = np.sqrt(lx * lx + ly * ly + lz * lz)
-            dv = (nx * lx + ny * ly + nz * lz) / (nn * ln)
-            dv = abs(dv) if two_sided else max(dv, 0.0)
-            d = dv if (nn > 0.0 and ln > 0.0) else 0.0
+            d = _diffuse(nx, ny, nz, nn, ex - ppx, ey - ppy, ez - ppz, two_sided)
             dd[k] = d
             lit[k] = amb + dif * d
-    if kind != HEADLIGHT:
-        return
-    # specular d^shininess: repeated squaring (as _power) as whole-span passes
-    if ie < 0:
-        for k in range(n):
-            sp[k] = dd[k] ** params[P_SHININESS]
-    else:
-        for k in range(n):
-            sp[k] = 1.0
-            bs[k] = dd[k]
-        e = ie
-        while e > 0:
-            if e & 1:
-                for k in range(n):
-                    sp[k] *= bs[k]
-            for k in range(n):
-                bs[k] *= bs[k]
-            e >>= 1
-    spec_w = params[P_SPECULAR]
-    c0 = params[P_COLOR]
-    c1 = params[P_COLOR + 1]
-    c2 = params[P_COLOR + 2]
-    clip = params[P_CLIP] != 0.0
-    for k in range(n):
-        spec = spec_w * sp[k] if dd[k] > 0.0 else 0.0
-        r = c0 * lit[k] + spec
-        g = c1 * lit[k] + spec
-        b = c2 * lit[k] + spec
-        if clip:
-            r = min(max(r, 0.0), 1.0)
-            g = min(max(g, 0.0), 1.0)
-            b = min(max(b, 0.0), 1.0)
-        sr[k] = r
-        sg[k] = g
-        sb[k] = b
-
-
-#: Runs of at least this many pixels are shaded by the span loops, shorter ones pixel by pixel.
-SPAN_RUN = 6
+    if kind == HEADLIGHT:
+        _specular_pass(params, ie, n, dd, lit, sp, bs, sr, sg, sb)
 
 
 @jit
-def _shade_row(ids, x0, n, y, lo, hi, cx, py, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map, hw, hh,
-               kind, params, ie, normals, positions, clear, out, cache, bary, dep, fc, dummy):
-    """One sample per pixel: shade pixels ``x0 .. x0 + n - 1`` of row ``y`` whose records
-    are ``ids[0 .. n - 1]`` into ``out[y, x, 0]``, walking
-    runs of one record; ``clear`` (and -1) where nothing is drawn, pixels of other
-    draw calls untouched."""
-    # scratch allocated here, so that the compiler knows the span loops' arrays do not alias
-    sr = np.empty(n)
-    sg = np.empty(n)
-    sb = np.empty(n)
-    ok = np.empty(n, np.bool_)
-    dd = np.empty(n)
-    lit = np.empty(n)
-    sp = np.empty(n)
-    bs = np.empty(n)
-    i = 0
-    while i < n:
-        t = ids[i]
-        ie_ = i + 1
-        while ie_ < n and ids[ie_] == t:
-            ie_ += 1
-        x = x0 + i
-        m_ = ie_ - i
-        if t < 0:
-            for k in range(m_):
-                out[y, x + k, 0, 0] = clear[0]
-                out[y, x + k, 0, 1] = clear[1]
-                out[y, x + k, 0, 2] = clear[2]
-        elif t >= lo and t < hi:
-            r = t - lo
-            fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
-            if fast and m_ >= SPAN_RUN:
-                _span_colors(kind, params, ie, rec_map[r], cache, x, m_, py, cx, sr, sg, sb, ok, dd, lit, sp, bs)
-            elif fast:  # a short run: per pixel, the same expressions
-                for k in range(m_):
-                    ok[k], sr[k], sg[k], sb[k] = _cached_color(kind, params, ie, rec_map[r], cache, x + k + cx,
-                                                               py)
-            else:
-                ok[:m_] = False
-            for k in range(m_):
-                out[y, x + k, 0, 0] = sr[k]
-                out[y, x + k, 0, 1] = sg[k]
-                out[y, x + k, 0, 2] = sb[k]
-            for k in range(m_):
-                if not ok[k]:
-                    cr, cg, cb = _full_color(r, x + k + cx, py, kind, params, ie, rec_face, rec_map, rec_xy, faces,
-                                             vscr, side_clip, side_map, hw, hh, normals, positions, bary, dep, fc,
-                                             dummy)
-                    out[y, x + k, 0, 0] = cr
-                    out[y, x + k, 0, 1] = cg
-                    out[y, x + k, 0, 2] = cb
-        i = ie_
+def _shade_band(id_buf, y0, y1, lo, hi, cx, cy, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map, hw,
+                hh, kind, params, ie, normals, positions, clear, out):
+    """One sample per pixel: shade rows ``y0 .. y1 - 1`` into ``out[y, x, 0]``; ``clear``
+    where nothing is drawn (id -1), pixels of other draw calls untouched.
+
+    Per row: the runs of one record (:func:`_row_runs`); their records gathered
+    (:func:`_gather_records`); the pixels interpolated, those of runs from
+    ``LONG_RUN`` pixels run by run (:func:`_interp_run`), the others in one
+    branch-free pass (:func:`_interp_list`); then the lighting over the row's drawn
+    span at once (:func:`_light_span`), whatever the runs' lengths. Fragments the
+    fast evaluation rejects take the general one (:func:`_full_color`).
+
+    Replayed in one process against shading run by run (a record loaded when its run
+    starts, short runs lit pixel by pixel), bit-identical output, 4096^2, min of 5:
+    sphere 1M 166 -> 136 ms, soup 1M 375 -> 315 ms, sphere 10k 81 / 82 ms."""
+    w = id_buf.shape[1]
+    # scratch allocated here, so that the compiler knows the loops' arrays do not alias
+    bary = np.empty((1, 3))
+    dep = np.empty(1)
+    fc = np.empty(1, np.int64)
+    dummy = np.empty((0, 3))
+    rs = np.empty(w + 1, np.int64)
+    jx = np.empty(w, np.uint64)
+    sxl = np.empty(w, np.uint64)
+    rt = np.empty(w, np.int64)
+    rm = np.empty(w, np.int64)
+    rv = np.empty((w, 3), np.int64)
+    rc = np.zeros((w, _CACHE))  # (zeros: the columns a kind does not load stay finite)
+    rok = np.empty(w, np.bool_)
+    fl = np.empty(w, np.int8)
+    ok = np.zeros(w, np.bool_)
+    sr = np.zeros(w)
+    sg = np.zeros(w)
+    sb = np.zeros(w)
+    anx = np.zeros(w)
+    any_ = np.zeros(w)
+    anz = np.zeros(w)
+    apx = np.zeros(w)
+    apy = np.zeros(w)
+    apz = np.zeros(w)
+    dd = np.zeros(w)
+    lit = np.zeros(w)
+    sp = np.zeros(w)
+    bs = np.zeros(w)
+    for y in range(y0, y1):
+        ids = id_buf[y, :, 0]
+        py = y + cy
+        nr = _row_runs(ids, w, rs, rt, jx)
+        if hi > lo:
+            _gather_records(rt, nr, lo, hi, kind, rec_face, rec_map, faces, vscr, normals, positions, rm, rv, rc,
+                            rok)
+        # the row's span from its first to its last pixel of this draw call; runs of at
+        # least LONG_RUN pixels interpolated run by run, the others' pixels listed
+        first = w
+        last = 0
+        nq = 0
+        for j in range(nr):
+            t = rt[j]
+            i = rs[j]
+            i1 = rs[j + 1]
+            inr = (t >= lo) & (t < hi)
+            code = np.int8(2) if inr else (np.int8(1) if t < 0 else np.int8(0))
+            for k in range(i, i1):
+                fl[k] = code
+            if inr:
+                first = min(first, i)
+                last = i1
+                if rok[j] and i1 - i >= LONG_RUN:
+                    _interp_run(kind, rc, rm, j, i, i1 - i, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
+                else:
+                    for k in range(i, i1):
+                        sxl[nq] = np.uint64(k)
+                        nq += 1
+        _interp_list(kind, rc, rm, rok, jx, sxl, nq, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
+        if first < last and kind != DEPTH:
+            o = first
+            _light_span(kind, params, ie, last - first, sr[o:], sg[o:], sb[o:], anx[o:], any_[o:], anz[o:], apx[o:],
+                        apy[o:], apz[o:], dd[o:], lit[o:], sp[o:], bs[o:])
+        for x in range(w):
+            f = fl[x]
+            if f == 2:
+                if ok[x]:
+                    out[y, x, 0, 0] = sr[x]
+                    out[y, x, 0, 1] = sg[x]
+                    out[y, x, 0, 2] = sb[x]
+                else:
+                    cr, cg, cb = _full_color(ids[x] - lo, x + cx, py, kind, params, ie, rec_face, rec_map, rec_xy,
+                                             faces, vscr, side_clip, side_map, hw, hh, normals, positions, bary,
+                                             dep, fc, dummy)
+                    out[y, x, 0, 0] = cr
+                    out[y, x, 0, 1] = cg
+                    out[y, x, 0, 2] = cb
+            elif f == 1:
+                out[y, x, 0, 0] = clear[0]
+                out[y, x, 0, 1] = clear[1]
+                out[y, x, 0, 2] = clear[2]
 
 
 @jit
@@ -420,24 +660,25 @@ def program_samples_kernel(id_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, 
     """Shade every sample whose record lies in ``[lo, hi)`` into ``out`` (H, W, S, 3) at
     the sample position (one sample per pixel, SSAA); ``clear`` where no record
     covers a sample; samples of other draw calls untouched. With one sample each
-    row is walked as runs of one record (:func:`_shade_row`); with several every
-    sample is shaded (:func:`_ssaa_row`)."""
+    band of rows is shaded as runs of one record (:func:`_shade_band`); with
+    several every sample is shaded (:func:`_ssaa_row`)."""
     h, w, ns = id_buf.shape
     hw = 0.5 * width
     hh = 0.5 * height
     ie = _int_exponent(params)
+    if ns == 1:
+        nb = min(h, ROW_BANDS)
+        for b in prange(nb):
+            _shade_band(id_buf, np.int64(b * h // nb), np.int64((b + 1) * h // nb), lo, hi, sfx[0], sfy[0], rec_face,
+                        rec_map, rec_xy, faces, vscr, side_clip, side_map, hw, hh, kind, params, ie, normals,
+                        positions, clear, out)
+        return
     for y in prange(h):
         bary = np.empty((1, 3))
         dep = np.empty(1)
         fc = np.empty(1, np.int64)
         dummy = np.empty((0, 3))
         cache = np.empty(_CACHE)
-        if ns == 1:
-            # np.int64: one specialization (the parallel loop's index may be unsigned)
-            _shade_row(id_buf[y, :, 0], np.int64(0), w, np.int64(y), lo, hi, sfx[0], y + sfy[0], rec_face,
-                       rec_map, rec_xy, faces, vscr, side_clip, side_map, hw, hh, kind, params, ie, normals,
-                       positions, clear, out, cache, bary, dep, fc, dummy)
-            continue
         _ssaa_row(np.int64(y), id_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, faces, vscr, side_clip,
                   side_map, hw, hh, kind, params, ie, normals, positions, clear, out, cache, bary, dep, fc, dummy)
 

@@ -136,3 +136,43 @@ def test_program_with_other_channel_counts_is_rejected_clearly():
     with pytest.raises(ValueError, match="4 channels"):
         render([d], width=8, height=8, clear_color=(0.0, 0.0, 0.0, 1.0))
     assert isinstance(d.fragment, FragmentProgram) and repr(d.fragment) == "FragmentProgram('normal')"
+
+
+def test_one_sample_pass_is_bit_identical_on_long_short_clipped_and_flipped_runs():
+    """The one-sample pass interpolates long runs run by run, short runs pixel by pixel,
+    clipped records through the general path, and maps a record whose vertices were
+    reordered back to the face's vertex order: each path gives the reference colors
+    exactly."""
+    from cgkit.raster._program_kernels import LONG_RUN
+
+    wall = plane_grid(6.0, 4.0, nx=3, ny=2, axis="z")
+    wv = np.asarray(wall.vertices) + [0.0, 0.0, -2.0]
+    wn = np.tile([0.0, 0.0, 1.0], (wv.shape[0], 1))
+    flipped = SF.copy()
+    flipped[::2] = flipped[::2, ::-1]  # every other face wound the other way
+    wf = np.asarray(wall.faces).copy()
+    wf[::2] = wf[::2, ::-1]
+    scene = ((GV, GF, GN), (wv, wf, wn), (SV, flipped, SN))
+    for name in ("normal", "depth", "headlight", "headlight two-sided"):
+        def draws(as_callable):
+            out = []
+            for v, f, n in scene:
+                prog = _programs(v, n)[name]
+                out.append(DrawCall(v, f, CAM.view_projection, (lambda fr, p=prog: p(fr)) if as_callable else prog))
+            return out
+        fast = render(draws(False), width=160, height=120)
+        ref = render(draws(True), width=160, height=120)
+        np.testing.assert_array_equal(fast.color, ref.color, err_msg=name)
+    # the scene has what the test is about: long runs (the wall), short ones (the sphere),
+    # clipped records (the ground) and visible reordered faces
+    runs = {}
+    for k in (1, 2):
+        ids = np.where(fast.draw_id == k, fast.triangle_id, -1)
+        lengths = []
+        for row in ids:
+            starts = np.flatnonzero(np.r_[True, row[1:] != row[:-1]])
+            lengths += [n for s, n in zip(starts, np.diff(np.r_[starts, row.size])) if row[s] >= 0]
+        runs[k] = np.array(lengths)
+    assert (runs[1] >= LONG_RUN).sum() > 50 and (runs[2] < LONG_RUN).sum() > 1000
+    assert (fast.draw_id == 0).sum() > 2000
+    assert np.isin(fast.triangle_id[fast.draw_id == 2], np.arange(0, len(SF), 2)).sum() > 500
