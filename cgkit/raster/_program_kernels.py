@@ -219,8 +219,10 @@ def _full_color(t, px, py, kind, params, ie, rec_face, rec_map, rec_xy, faces, v
 #: (vectorized), the pixels of shorter ones one by one.
 LONG_RUN = 16
 
-#: Rows shaded in bands of consecutive rows, each band with its scratch.
-ROW_BANDS = 64
+#: Rows shaded in this many bands of consecutive rows, each band with its scratch (zeroed
+#: once per band: sphere 1M at 1080p, pass 15.1 ms with 64 bands, 14.3 ms with 16; the
+#: parallel loop splits the bands evenly between the threads, two each on eight).
+ROW_BANDS = 16
 
 #: Runs of at least this many pixels are shaded by the span loops, shorter ones pixel by pixel.
 SPAN_RUN = 6
