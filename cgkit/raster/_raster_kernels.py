@@ -6,8 +6,11 @@ Private: no validation here. Records come from :mod:`._setup_kernels`.
 Binning is two passes over the triangles, split into ``nchunks`` contiguous
 chunks: a count pass fills ``counts[chunk, tile]``, an exclusive prefix sum in
 (tile, chunk) order gives every chunk its write position inside every tile's
-bin, and a fill pass writes the triangle indices. Bins are sized exactly (never
-overflow) and every bin lists its triangles in draw order.
+bin, and a fill pass writes the triangle indices, each with a copy of its record
+(snapped vertices and depth plane), so that the visibility pass reads a tile's
+records in sequence rather than all over memory (a soup's bins reference records
+everywhere). Bins are sized exactly (never overflow) and every bin lists its
+triangles in draw order.
 """
 
 from __future__ import annotations
@@ -31,33 +34,44 @@ def bin_count_kernel(rec_face, rec_xy, order, width, height, tsx, tsy, ntx, oxmi
 
 
 @jit(inline="always")
-def _fill_tiles(rec_xy, t, width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c):
-    """Append record ``t`` to the bins of the tiles it touches, at ``pos[c, tile]``."""
+def _fill_tiles(rec_xy, rec_plane, t, width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, pos, bins, bxy, bpl,
+                c):
+    """Append record ``t`` to the bins of the tiles it touches, at ``pos[c, tile]``: its
+    index into ``bins``, a copy of its vertices and depth plane into ``bxy`` and ``bpl``
+    (so that the visibility pass reads each tile's records in sequence)."""
     px0, px1, py0, py1 = pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
     if px0 > px1 or py0 > py1:
         return
     for ty in range(py0 // tsy, py1 // tsy + 1):
         for tx in range(px0 // tsx, px1 // tsx + 1):
             k = ty * ntx + tx
-            bins[pos[c, k]] = t
-            pos[c, k] += 1
+            e = pos[c, k]
+            bins[e] = t
+            for q in range(6):
+                bxy[e, q] = rec_xy[t, q]
+            for q in range(3):
+                bpl[e, q] = rec_plane[t, q]
+            pos[c, k] = e + 1
 
 
 @pjit
-def bin_fill_kernel(rec_face, rec_xy, order, width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, pos, bins):
-    """Write triangle indices into ``bins`` at the positions ``pos[c, tile]`` (advanced in place)."""
+def bin_fill_kernel(rec_face, rec_xy, rec_plane, order, width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, pos,
+                    bins, bxy, bpl):
+    """Write triangle indices into ``bins`` and their records into ``bxy``, ``bpl`` at the
+    positions ``pos[c, tile]`` (advanced in place)."""
     nchunks = pos.shape[0]
     n = order.shape[0]
     for c in prange(nchunks):
         for i in range(c * n // nchunks, (c + 1) * n // nchunks):
             t = order[i]
             if rec_face[t] >= 0:
-                _fill_tiles(rec_xy, np.int64(t), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, pos, bins, c)
+                _fill_tiles(rec_xy, rec_plane, np.int64(t), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax,
+                            pos, bins, bxy, bpl, c)
 
 
 @pjit
-def bin_fill_faces_kernel(rec_face, rec_xy, nf, kept, piece_off, width, height, tsx, tsy, ntx,
-                          oxmin, oxmax, oymin, oymax, pos, bins):
+def bin_fill_faces_kernel(rec_face, rec_xy, rec_plane, nf, kept, piece_off, width, height, tsx, tsy, ntx,
+                          oxmin, oxmax, oymin, oymax, pos, bins, bxy, bpl):
     """Fill pass matching the count fused into the setup's ``face_kernel``: the same
     face chunks, each chunk's packed slots, a clipped face's pieces at its marked
     slot, in draw order."""
@@ -67,16 +81,16 @@ def bin_fill_faces_kernel(rec_face, rec_xy, nf, kept, piece_off, width, height, 
         for s in range(s0, s0 + kept[c]):
             code = rec_face[s]
             if code >= 0:
-                _fill_tiles(rec_xy, np.int64(s), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, pos,
-                            bins, c)
+                _fill_tiles(rec_xy, rec_plane, np.int64(s), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax,
+                            pos, bins, bxy, bpl, c)
             elif code <= -2:
                 i = -2 - code
                 for t in range(nf + piece_off[i], nf + piece_off[i + 1]):
-                    _fill_tiles(rec_xy, np.int64(t), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, pos,
-                                bins, c)
+                    _fill_tiles(rec_xy, rec_plane, np.int64(t), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin,
+                                oymax, pos, bins, bxy, bpl, c)
 
 
-#: Bin entries whose records are gathered at a time before rasterizing them.
+#: Bin entries rasterized between two refreshes of the hierarchical z.
 GATHER = 256
 
 #: Bounding-box width (pixels, minus one) from which rows are walked as exact spans
@@ -183,7 +197,7 @@ def _span(r, step, k0, k1):
 
 
 @jit
-def _raster_tile(tile, rec_xy, rec_plane, bins, tile_start, width, height, tsx, tsy, ntx, sox, soy, sfx, sfy,
+def _raster_tile(tile, bxy, bpl, bins, tile_start, width, height, tsx, tsy, ntx, sox, soy, sfx, sfy,
                  mode, fresh, id_base, dflat, iflat, stride):
     """One tile of :func:`raster_kernel` (a function of its own, compiled once: the parallel
     loop's analysis passes need not look into it, which keeps the kernel's compile time down)."""
@@ -240,26 +254,13 @@ def _raster_tile(tile, rec_xy, rec_plane, bins, tile_start, width, height, tsx, 
         sx_hi = max(sx_hi, sfx[s])
         sy_lo = min(sy_lo, sfy[s])
         sy_hi = max(sy_hi, sfy[s])
-    gxy = np.empty((GATHER, 6), np.int32)
-    gpl = np.empty((GATHER, 3))
     for g0 in range(b0, b1, GATHER):
         g1 = min(g0 + GATHER, b1)
-        # gather the chunk's records first: independent loads, many cache misses in flight
-        # (a soup's bins reference records all over memory)
         for k in range(g0, g1):
             t = bins[k]
-            for q in range(6):
-                gxy[k - g0, q] = rec_xy[t, q]
-            for q in range(3):
-                gpl[k - g0, q] = rec_plane[t, q]
-        for k in range(g0, g1):
-            t = bins[k]
-            x0 = np.int64(gxy[k - g0, 0])
-            y0 = np.int64(gxy[k - g0, 1])
-            x1 = np.int64(gxy[k - g0, 2])
-            y1 = np.int64(gxy[k - g0, 3])
-            x2 = np.int64(gxy[k - g0, 4])
-            y2 = np.int64(gxy[k - g0, 5])
+            x0, y0 = np.int64(bxy[k, 0]), np.int64(bxy[k, 1])
+            x1, y1 = np.int64(bxy[k, 2]), np.int64(bxy[k, 3])
+            x2, y2 = np.int64(bxy[k, 4]), np.int64(bxy[k, 5])
             lo_x = min(x0, min(x1, x2))
             hi_x = max(x0, max(x1, x2))
             lo_y = min(y0, min(y1, y2))
@@ -270,9 +271,9 @@ def _raster_tile(tile, rec_xy, rec_plane, bins, tile_start, width, height, tsx, 
             py1 = min(hi_y // SUBPIXEL, ty1)
             if px0 > px1 or py0 > py1:
                 continue
-            pa = gpl[k - g0, 0]
-            pb = gpl[k - g0, 1]
-            pc = gpl[k - g0, 2]
+            pa = bpl[k, 0]
+            pb = bpl[k, 1]
+            pc = bpl[k, 2]
             if hiz:
                 bx0 = (px0 - tx0) // HIZ_BLOCK
                 bx1 = (px1 - tx0) // HIZ_BLOCK
@@ -375,11 +376,12 @@ def _raster_tile(tile, rec_xy, rec_plane, bins, tile_start, width, height, tsx, 
 
 
 @pjit
-def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height, tsx, tsy, ntx,
+def raster_kernel(bxy, bpl, bins, tile_start, tile_order, width, height, tsx, tsy, ntx,
                   sox, soy, sfx, sfy, mode, fresh, id_base, depth_buf, id_buf):
     """Visibility pass: per tile, rasterize its bin into a tile-local z-buffer.
 
-    ``depth_buf`` (H, W, S) float32 and ``id_buf`` (H, W, S) int32 hold the
+    Bin entry ``k`` is record ``bins[k]`` with its snapped vertices ``bxy[k]``
+    and depth plane ``bpl[k]`` (copied there by the fill pass). ``depth_buf`` (H, W, S) float32 and ``id_buf`` (H, W, S) int32 hold the
     current framebuffer state (earlier draw calls) and receive the result.
     A sample is covered when all three edge functions, biased by -1 on edges
     the top-left rule does not own, are >= 0 (integers, exact). ``mode``
@@ -412,5 +414,5 @@ def raster_kernel(rec_xy, rec_plane, bins, tile_start, tile_order, width, height
     iflat = id_buf.reshape(-1)
     stride = depth_buf.shape[1] * ns
     for j in prange(ntiles):
-        _raster_tile(tile_order[j], rec_xy, rec_plane, bins, tile_start, width, height, tsx, tsy, ntx, sox, soy,
+        _raster_tile(tile_order[j], bxy, bpl, bins, tile_start, width, height, tsx, tsy, ntx, sox, soy,
                      sfx, sfy, mode, fresh, id_base, dflat, iflat, stride)

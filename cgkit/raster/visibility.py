@@ -151,14 +151,19 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     # exclusive prefix sum in (tile, chunk) order: chunk c of tile k writes after chunks < c
     pos = (np.cumsum(counts, axis=0) - counts) + tile_start[:-1][None, :]
     pos = np.ascontiguousarray(pos)
-    bins = alloc(int(tile_start[-1]), np.int32)
+    n_entries = int(tile_start[-1])
+    bins = alloc(n_entries, np.int32)
+    bxy = alloc((n_entries, 6), np.int32)  # the records copied into their bins: read in sequence
+    bpl = alloc((n_entries, 3), np.float64)
     if fused:
-        R.bin_fill_faces_kernel(geometry.rec_face, geometry.rec_xy, geometry.faces.shape[0], geometry.chunk_kept,
-                                geometry.piece_off, w, h, tsx, tsy, ntx, *lims, pos, bins)
+        R.bin_fill_faces_kernel(geometry.rec_face, geometry.rec_xy, geometry.rec_plane, geometry.faces.shape[0],
+                                geometry.chunk_kept, geometry.piece_off, w, h, tsx, tsy, ntx, *lims, pos, bins, bxy,
+                                bpl)
     else:
-        R.bin_fill_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, tsx, tsy, ntx, *lims, pos, bins)
+        R.bin_fill_kernel(geometry.rec_face, geometry.rec_xy, geometry.rec_plane, order, w, h, tsx, tsy, ntx, *lims,
+                          pos, bins, bxy, bpl)
     tile_order = _balanced_order(per_tile, num_threads())
-    R.raster_kernel(geometry.rec_xy, geometry.rec_plane, bins, tile_start, tile_order, w, h, tsx, tsy, ntx,
+    R.raster_kernel(bxy, bpl, bins, tile_start, tile_order, w, h, tsx, tsy, ntx,
                     sox, soy, sfx, sfy, _MODES[mode], bool(fresh), int(id_base), depth_buf, id_buf)
 
 
