@@ -229,19 +229,17 @@ SPAN_RUN = 6
 
 
 @jit(inline="always")
-def _row_runs(ids, n, rs, rt, jx):
+def _row_runs(ids, n, rs, rt):
     """The runs of equal ids of ``ids[0 .. n - 1]``: run ``j`` starts at ``rs[j]`` and holds
-    ``rt[j]`` (``rs[nr] = n``), pixel ``i`` is in run ``jx[i]``; returns ``nr``. Branch-free."""
+    ``rt[j]`` (``rs[nr] = n``); returns ``nr``. Branch-free."""
     rs[0] = 0
     rt[0] = ids[0]
-    jx[0] = np.uint64(0)
     nr = 1
     for i in range(1, n):
         t = ids[i]
         rs[nr] = i
         rt[nr] = t
         nr += np.int64(t != ids[i - 1])
-        jx[i] = np.uint64(nr - 1)
     rs[nr] = n
     return nr
 
@@ -293,25 +291,26 @@ def _gather_records(rt, nr, lo, hi, kind, rec_face, rec_map, faces, vscr, normal
 
 
 @jit(inline="always")
-def _interp_list(kind, rc, rm, rok, jx, sxl, nq, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz):
-    """Pixels ``sxl[0 .. nq - 1]`` of a row (uint64), each of run ``jx[x]`` whose record is
-    cached in ``rc``: ``ok`` (the run's record takes the fast path and so does the
-    fragment), and the depth into (sr, sg, sb) (DEPTH) or the interpolated normal (and
-    position, HEADLIGHT), with :func:`_cached_color`'s expressions (bit-identical).
-    One loop over the pixels, without branches: for the rows' short runs."""
+def _interp_frags(kind, rc, rm, rok, fj, fo, fpx, fpy, nq, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz):
+    """Fragments ``q < nq``, each at ``(fpx[q], fpy[q])`` of the record cached in
+    ``rc[fj[q]]``, into slot ``fo[q]`` (uint64 indices): ``ok`` (the record takes the
+    fast path and so does the fragment), and the depth into (sr, sg, sb) (DEPTH) or
+    the interpolated normal (and position, HEADLIGHT), with :func:`_cached_color`'s
+    expressions (bit-identical). One loop without branches, for the fragments of
+    short runs and of pixels with several records."""
     for q in range(nq):
-        x = sxl[q]
-        j = jx[x]
+        j = fj[q]
+        o = fo[q]
         x0, y0, d0, w0 = rc[j, 0], rc[j, 1], rc[j, 2], rc[j, 3]
         x1, y1, d1, w1 = rc[j, 4], rc[j, 5], rc[j, 6], rc[j, 7]
         x2, y2, d2, w2 = rc[j, 8], rc[j, 9], rc[j, 10], rc[j, 11]
-        l0, l1, l2, q0, q1, q2, qs = _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, rc[j, 12], np.int64(x) + cx, py)
-        ok[x] = rok[j] & (qs > 0.0) & (qs < np.inf)
+        l0, l1, l2, q0, q1, q2, qs = _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, rc[j, 12], fpx[q], fpy[q])
+        ok[o] = rok[j] & (qs > 0.0) & (qs < np.inf)
         if kind == DEPTH:
             depth = l0 * d0 + l1 * d1 + l2 * d2
-            sr[x] = depth
-            sg[x] = depth
-            sb[x] = depth
+            sr[o] = depth
+            sg[o] = depth
+            sb[o] = depth
             continue
         iq = 1.0 / qs
         b0 = q0 * iq
@@ -322,18 +321,18 @@ def _interp_list(kind, rc, rm, rok, jx, sxl, nq, py, cx, sr, sg, sb, ok, anx, an
         wb = 1.0 - wa
         b1 = wa * s1 + wb * s2
         b2 = wa * s2 + wb * s1
-        anx[x] = b0 * rc[j, 13] + b1 * rc[j, 16] + b2 * rc[j, 19]
-        any_[x] = b0 * rc[j, 14] + b1 * rc[j, 17] + b2 * rc[j, 20]
-        anz[x] = b0 * rc[j, 15] + b1 * rc[j, 18] + b2 * rc[j, 21]
+        anx[o] = b0 * rc[j, 13] + b1 * rc[j, 16] + b2 * rc[j, 19]
+        any_[o] = b0 * rc[j, 14] + b1 * rc[j, 17] + b2 * rc[j, 20]
+        anz[o] = b0 * rc[j, 15] + b1 * rc[j, 18] + b2 * rc[j, 21]
         if kind == HEADLIGHT:
-            apx[x] = b0 * rc[j, 22] + b1 * rc[j, 25] + b2 * rc[j, 28]
-            apy[x] = b0 * rc[j, 23] + b1 * rc[j, 26] + b2 * rc[j, 29]
-            apz[x] = b0 * rc[j, 24] + b1 * rc[j, 27] + b2 * rc[j, 30]
+            apx[o] = b0 * rc[j, 22] + b1 * rc[j, 25] + b2 * rc[j, 28]
+            apy[o] = b0 * rc[j, 23] + b1 * rc[j, 26] + b2 * rc[j, 29]
+            apz[o] = b0 * rc[j, 24] + b1 * rc[j, 27] + b2 * rc[j, 30]
 
 
 @jit(inline="always")
 def _interp_run(kind, rc, rm, j, i, n, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz):
-    """:func:`_interp_list` for the ``n`` pixels from ``i`` of run ``j`` (a fast-path
+    """:func:`_interp_frags` for the ``n`` pixels from ``i`` of run ``j`` (a fast-path
     record), in a loop the compiler vectorizes."""
     if i < 0:  # (never: tells the compiler the indices below are not negative)
         return
@@ -530,7 +529,7 @@ def _shade_band(id_buf, y0, y1, lo, hi, cx, cy, rec_face, rec_map, rec_xy, faces
     Per row: the runs of one record (:func:`_row_runs`); their records gathered
     (:func:`_gather_records`); the pixels interpolated, those of runs from
     ``LONG_RUN`` pixels run by run (:func:`_interp_run`), the others in one
-    branch-free pass (:func:`_interp_list`); then the lighting over the row's drawn
+    branch-free pass (:func:`_interp_frags`); then the lighting over the row's drawn
     span at once (:func:`_light_span`), whatever the runs' lengths. Fragments the
     fast evaluation rejects take the general one (:func:`_full_color`).
 
@@ -544,8 +543,10 @@ def _shade_band(id_buf, y0, y1, lo, hi, cx, cy, rec_face, rec_map, rec_xy, faces
     fc = np.empty(1, np.int64)
     dummy = np.empty((0, 3))
     rs = np.empty(w + 1, np.int64)
-    jx = np.empty(w, np.uint64)
-    sxl = np.empty(w, np.uint64)
+    fj = np.empty(w, np.uint64)
+    fo = np.empty(w, np.uint64)
+    fpx = np.empty(w)
+    fpy = np.empty(w)
     rt = np.empty(w, np.int64)
     rm = np.empty(w, np.int64)
     rv = np.empty((w, 3), np.int64)
@@ -569,7 +570,7 @@ def _shade_band(id_buf, y0, y1, lo, hi, cx, cy, rec_face, rec_map, rec_xy, faces
     for y in range(y0, y1):
         ids = id_buf[y, :, 0]
         py = y + cy
-        nr = _row_runs(ids, w, rs, rt, jx)
+        nr = _row_runs(ids, w, rs, rt)
         if hi > lo:
             _gather_records(rt, nr, lo, hi, kind, rec_face, rec_map, faces, vscr, normals, positions, rm, rv, rc,
                             rok)
@@ -593,9 +594,12 @@ def _shade_band(id_buf, y0, y1, lo, hi, cx, cy, rec_face, rec_map, rec_xy, faces
                     _interp_run(kind, rc, rm, j, i, i1 - i, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
                 else:
                     for k in range(i, i1):
-                        sxl[nq] = np.uint64(k)
+                        fj[nq] = np.uint64(j)
+                        fo[nq] = np.uint64(k)
+                        fpx[nq] = k + cx
+                        fpy[nq] = py
                         nq += 1
-        _interp_list(kind, rc, rm, rok, jx, sxl, nq, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
+        _interp_frags(kind, rc, rm, rok, fj, fo, fpx, fpy, nq, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
         if first < last and kind != DEPTH:
             o = first
             _light_span(kind, params, ie, last - first, sr[o:], sg[o:], sb[o:], anx[o:], any_[o:], anz[o:], apx[o:],
@@ -686,108 +690,138 @@ def program_samples_kernel(id_buf, lo, hi, sfx, sfy, rec_face, rec_map, rec_xy, 
 
 
 @jit
-def _msaa_row(y, id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, rec_map, rec_xy, faces, vscr, side_clip,
-              side_map, hw, hh, kind, params, ie, normals, positions, per_sample, out_pixels, out_samples, depth_out,
-              want_depth):
-    """Row ``y`` of :func:`program_msaa_kernel` (a function of its own: the span loops are
-    compiled once, outside the parallel loop, with row scratch the compiler knows unaliased)."""
+def _msaa_band(y0, y1, id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, rec_map, rec_xy, faces, vscr,
+               side_clip, side_map, hw, hh, kind, params, ie, normals, positions, per_sample, out_pixels, out_samples,
+               depth_out, want_depth):
+    """Rows ``y0 .. y1 - 1`` of :func:`program_msaa_kernel`.
+
+    Per row: runs of pixels whose samples all hold one record are shaded as spans
+    (:func:`_span_colors`, at the centroid of all samples); every other (pixel,
+    record) becomes a fragment at the centroid of the record's samples, and the
+    row's fragments are shaded together as in the one-sample pass: records gathered
+    (:func:`_gather_records`), interpolated (:func:`_interp_frags`), lit
+    (:func:`_light_span`)."""
     h, w, ns = id_buf.shape
+    nfm = w * ns  # at most one fragment per sample
+    # scratch allocated here, so that the compiler knows the loops' arrays do not alias
     bary = np.empty((1, 3))
     dep = np.empty(1)
     fc = np.empty(1, np.int64)
     dummy = np.empty((0, 3))
     cache = np.empty(_CACHE)
-    sr = np.empty(w)
-    sg = np.empty(w)
-    sb = np.empty(w)
-    ok = np.empty(w, np.bool_)
-    dd = np.empty(w)
-    lit = np.empty(w)
-    sp = np.empty(w)
-    bs = np.empty(w)
-    if want_depth:
-        for x in range(w):
-            bd = depth_buf[y, x, 0]
-            for q in range(1, ns):
-                bd = min(bd, depth_buf[y, x, q])
-            depth_out[y, x] = bd
-    last = -1
-    fast = False
-    m = -1
-    x = 0
-    while x < w:
-        t = id_buf[y, x, 0]
-        xe = x
-        if not per_sample and t >= lo and t < hi:
-            # the run of pixels from x whose samples all hold record t
-            while xe < w:
-                uniform = True
-                for q in range(ns):
-                    if id_buf[y, xe, q] != t:
-                        uniform = False
+    ft = np.empty(nfm, np.int64)
+    fpix = np.empty(nfm, np.int64)
+    fs = np.empty(nfm, np.int64)
+    fw = np.empty(nfm)
+    fpx = np.empty(nfm)
+    fpy = np.empty(nfm)
+    fj = np.arange(nfm).astype(np.uint64)  # fragment q's record is cached in rc[q]
+    rm = np.empty(nfm, np.int64)
+    rv = np.empty((nfm, 3), np.int64)
+    rc = np.zeros((nfm, _CACHE))  # (zeros: the columns a kind does not load stay finite)
+    rok = np.empty(nfm, np.bool_)
+    ok = np.zeros(nfm, np.bool_)
+    sr = np.zeros(nfm)
+    sg = np.zeros(nfm)
+    sb = np.zeros(nfm)
+    anx = np.zeros(nfm)
+    any_ = np.zeros(nfm)
+    anz = np.zeros(nfm)
+    apx = np.zeros(nfm)
+    apy = np.zeros(nfm)
+    apz = np.zeros(nfm)
+    dd = np.zeros(nfm)
+    lit = np.zeros(nfm)
+    sp = np.zeros(nfm)
+    bs = np.zeros(nfm)
+    for y in range(y0, y1):
+        if want_depth:
+            for x in range(w):
+                bd = depth_buf[y, x, 0]
+                for q in range(1, ns):
+                    bd = min(bd, depth_buf[y, x, q])
+                depth_out[y, x] = bd
+        nq = 0
+        x = 0
+        while x < w:
+            t = id_buf[y, x, 0]
+            xe = x
+            if not per_sample and t >= lo and t < hi:
+                # the run of pixels from x whose samples all hold record t
+                while xe < w:
+                    uniform = True
+                    for q in range(ns):
+                        if id_buf[y, xe, q] != t:
+                            uniform = False
+                            break
+                    if not uniform:
                         break
-                if not uniform:
-                    break
-                xe += 1
-        if xe > x:
-            r = t - lo
-            n = xe - x
-            last = r
-            m = rec_map[r]
-            fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
-            if fast and n >= SPAN_RUN:
-                _span_colors(kind, params, ie, m, cache, x, n, y + cya, cxa, sr, sg, sb, ok, dd, lit, sp, bs)
-            elif fast:
-                for k in range(n):
-                    ok[k], sr[k], sg[k], sb[k] = _cached_color(kind, params, ie, m, cache, x + k + cxa,
-                                                               y + cya)
-            else:
-                ok[:n] = False
-            for k in range(n):
-                cr, cg, cb = sr[k], sg[k], sb[k]
-                if not ok[k]:
-                    cr, cg, cb = _full_color(r, x + k + cxa, y + cya, kind, params, ie, rec_face, rec_map,
-                                             rec_xy, faces, vscr, side_clip, side_map, hw, hh, normals,
-                                             positions, bary, dep, fc, dummy)
-                p = y * w + x + k
-                out_pixels[p, 0] += cr
-                out_pixels[p, 1] += cg
-                out_pixels[p, 2] += cb
-            x = xe
-            continue
-        # a pixel with several records (or none of this draw call's): per record, at its centroid
-        p = y * w + x
-        for s in range(ns):
-            t = id_buf[y, x, s]
-            if t < lo or t >= hi or not _first_occurrence(id_buf, y, x, s, t):
-                continue
-            cnt, sx, sy = _record_samples(id_buf, y, x, s, t, sfx, sfy)
-            r = t - lo
-            if r != last:
-                last = r
-                fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
+                    xe += 1
+            if xe > x:
+                r = t - lo
+                n = xe - x
                 m = rec_map[r]
-            px = x + sx / cnt
-            py = y + sy / cnt
-            ok1 = False
-            cr = cg = cb = 0.0
-            if fast:
-                ok1, cr, cg, cb = _cached_color(kind, params, ie, m, cache, px, py)
-            if not ok1:
-                cr, cg, cb = _full_color(r, px, py, kind, params, ie, rec_face, rec_map, rec_xy, faces, vscr,
-                                         side_clip, side_map, hw, hh, normals, positions, bary, dep, fc, dummy)
+                fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
+                if fast and n >= SPAN_RUN:
+                    _span_colors(kind, params, ie, m, cache, x, n, y + cya, cxa, sr, sg, sb, ok, dd, lit, sp, bs)
+                elif fast:
+                    for k in range(n):
+                        ok[k], sr[k], sg[k], sb[k] = _cached_color(kind, params, ie, m, cache, x + k + cxa,
+                                                                   y + cya)
+                else:
+                    ok[:n] = False
+                for k in range(n):
+                    cr, cg, cb = sr[k], sg[k], sb[k]
+                    if not ok[k]:
+                        cr, cg, cb = _full_color(r, x + k + cxa, y + cya, kind, params, ie, rec_face, rec_map,
+                                                 rec_xy, faces, vscr, side_clip, side_map, hw, hh, normals,
+                                                 positions, bary, dep, fc, dummy)
+                    p = y * w + x + k
+                    out_pixels[p, 0] += cr
+                    out_pixels[p, 1] += cg
+                    out_pixels[p, 2] += cb
+                x = xe
+                continue
+            # a pixel with several records (or none of this draw call's): a fragment per
+            # record, at the centroid of its samples
+            for s in range(ns):
+                t = id_buf[y, x, s]
+                if t < lo or t >= hi or not _first_occurrence(id_buf, y, x, s, t):
+                    continue
+                cnt, sx, sy = _record_samples(id_buf, y, x, s, t, sfx, sfy)
+                ft[nq] = t
+                fpix[nq] = x
+                fs[nq] = s
+                fw[nq] = cnt / ns
+                fpx[nq] = x + sx / cnt
+                fpy[nq] = y + sy / cnt
+                nq += 1
+            x += 1
+        if nq == 0:
+            continue
+        _gather_records(ft, nq, lo, hi, kind, rec_face, rec_map, faces, vscr, normals, positions, rm, rv, rc, rok)
+        _interp_frags(kind, rc, rm, rok, fj, fj, fpx, fpy, nq, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
+        if kind != DEPTH:
+            _light_span(kind, params, ie, nq, sr, sg, sb, anx, any_, anz, apx, apy, apz, dd, lit, sp, bs)
+        for q in range(nq):
+            cr, cg, cb = sr[q], sg[q], sb[q]
+            t = ft[q]
+            if not ok[q]:
+                cr, cg, cb = _full_color(t - lo, fpx[q], fpy[q], kind, params, ie, rec_face, rec_map, rec_xy, faces,
+                                         vscr, side_clip, side_map, hw, hh, normals, positions, bary, dep, fc, dummy)
+            x = fpix[q]
             if per_sample:
-                for q in range(s, ns):
-                    if id_buf[y, x, q] == t:
-                        out_samples[y, x, q, 0] = cr
-                        out_samples[y, x, q, 1] = cg
-                        out_samples[y, x, q, 2] = cb
+                for s in range(fs[q], ns):
+                    if id_buf[y, x, s] == t:
+                        out_samples[y, x, s, 0] = cr
+                        out_samples[y, x, s, 1] = cg
+                        out_samples[y, x, s, 2] = cb
             else:
-                wt = cnt / ns
+                p = y * w + x
+                wt = fw[q]
                 out_pixels[p, 0] += wt * cr
                 out_pixels[p, 1] += wt * cg
                 out_pixels[p, 2] += wt * cb
-        x += 1
 
 
 @pjit
@@ -797,10 +831,8 @@ def program_msaa_kernel(id_buf, depth_buf, lo, hi, sfx, sfy, rec_face, rec_map, 
     """MSAA: shade once per (pixel, record in ``[lo, hi)``) at the centroid of the
     record's covered samples. ``per_sample``: write the color to those samples of
     ``out_samples`` (H, W, S, 3); else add ``coverage / S * color`` to
-    ``out_pixels`` (H*W, 3). Rows run in parallel; every pixel is one iteration's.
-
-    Runs of pixels whose samples all belong to one record are shaded as spans
-    (:func:`_span_colors`, at the centroid of all samples). A (H, W)
+    ``out_pixels`` (H*W, 3). Bands of rows run in parallel (:func:`_msaa_band`);
+    every pixel is one band's. A (H, W)
     ``depth_out`` (one draw call) also receives each pixel's minimum sample
     depth, as ``resolve_ids_kernel`` computes it."""
     h, w, ns = id_buf.shape
@@ -815,7 +847,8 @@ def program_msaa_kernel(id_buf, depth_buf, lo, hi, sfx, sfy, rec_face, rec_map, 
         sy_all += sfy[q]
     cxa = sx_all / ns
     cya = sy_all / ns
-    for y in prange(h):
-        _msaa_row(np.int64(y), id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, rec_map, rec_xy, faces,
-                  vscr, side_clip, side_map, hw, hh, kind, params, ie, normals, positions, per_sample, out_pixels,
-                  out_samples, depth_out, want_depth)
+    nb = min(h, ROW_BANDS)
+    for b in prange(nb):
+        _msaa_band(np.int64(b * h // nb), np.int64((b + 1) * h // nb), id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya,
+                   rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map, hw, hh, kind, params, ie, normals,
+                   positions, per_sample, out_pixels, out_samples, depth_out, want_depth)
