@@ -138,11 +138,14 @@ def test_program_with_other_channel_counts_is_rejected_clearly():
     assert isinstance(d.fragment, FragmentProgram) and repr(d.fragment) == "FragmentProgram('normal')"
 
 
-def test_one_sample_pass_is_bit_identical_on_long_short_clipped_and_flipped_runs():
-    """The one-sample pass interpolates long runs run by run, short runs pixel by pixel,
-    clipped records through the general path, and maps a record whose vertices were
-    reordered back to the face's vertex order: each path gives the reference colors
-    exactly."""
+@pytest.mark.parametrize("opts", [dict(samples=1), dict(samples=4), dict(samples=4, filter="tent")],
+                         ids=["1spp", "msaa", "msaa-per-sample"])
+def test_program_pass_is_bit_identical_on_long_short_clipped_and_flipped_runs(opts):
+    """The program passes interpolate long runs run by run, short runs and pixels with
+    several records as fragment lists, clipped records through the general path, and
+    map a record whose vertices were reordered back to the face's vertex order: each
+    path gives the reference colors exactly (one sample, MSAA resolved in the pass,
+    MSAA with per-sample colors)."""
     from cgkit.raster._program_kernels import LONG_RUN
 
     wall = plane_grid(6.0, 4.0, nx=3, ny=2, axis="z")
@@ -160,11 +163,15 @@ def test_one_sample_pass_is_bit_identical_on_long_short_clipped_and_flipped_runs
                 prog = _programs(v, n)[name]
                 out.append(DrawCall(v, f, CAM.view_projection, (lambda fr, p=prog: p(fr)) if as_callable else prog))
             return out
-        fast = render(draws(False), width=160, height=120)
-        ref = render(draws(True), width=160, height=120)
+        fast = render(draws(False), width=160, height=120, **opts)
+        ref = render(draws(True), width=160, height=120, **opts)
         np.testing.assert_array_equal(fast.color, ref.color, err_msg=name)
     # the scene has what the test is about: long runs (the wall), short ones (the sphere),
     # clipped records (the ground) and visible reordered faces
+    if opts["samples"] > 1:  # pixels with several records of one draw call
+        st = fast.sample_triangle_id
+        assert ((st != st[:, :, :1]).any(axis=2) & (fast.draw_id == 2)).sum() > 500
+        return
     runs = {}
     for k in (1, 2):
         ids = np.where(fast.draw_id == k, fast.triangle_id, -1)
