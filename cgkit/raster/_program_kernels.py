@@ -695,9 +695,10 @@ def _msaa_band(y0, y1, id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, 
                depth_out, want_depth):
     """Rows ``y0 .. y1 - 1`` of :func:`program_msaa_kernel`.
 
-    Per row: runs of pixels whose samples all hold one record are shaded as spans
-    (:func:`_span_colors`, at the centroid of all samples); every other (pixel,
-    record) becomes a fragment at the centroid of the record's samples, and the
+    Per row: runs from ``SPAN_RUN`` pixels whose samples all hold one record are
+    shaded as spans (:func:`_span_colors`, at the centroid of all samples); every
+    other (pixel, record) becomes a fragment at the centroid of the record's samples
+    (a pixel of a shorter run: weight 1, at the centroid of all samples), and the
     row's fragments are shaded together as in the one-sample pass: records gathered
     (:func:`_gather_records`), interpolated (:func:`_interp_frags`), lit
     (:func:`_light_span`)."""
@@ -757,17 +758,24 @@ def _msaa_band(y0, y1, id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, 
                     if not uniform:
                         break
                     xe += 1
+            if xe > x and xe - x < SPAN_RUN:
+                # a short run: its pixels become fragments (weight 1, at the centroid of all samples)
+                for k in range(x, xe):
+                    ft[nq] = t
+                    fpix[nq] = k
+                    fs[nq] = 0
+                    fw[nq] = 1.0
+                    fpx[nq] = k + cxa
+                    fpy[nq] = y + cya
+                    nq += 1
+                x = xe
+                continue
             if xe > x:
                 r = t - lo
                 n = xe - x
                 m = rec_map[r]
-                fast = _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache)
-                if fast and n >= SPAN_RUN:
+                if _load_record(r, kind, rec_face, rec_map, faces, vscr, normals, positions, cache):
                     _span_colors(kind, params, ie, m, cache, x, n, y + cya, cxa, sr, sg, sb, ok, dd, lit, sp, bs)
-                elif fast:
-                    for k in range(n):
-                        ok[k], sr[k], sg[k], sb[k] = _cached_color(kind, params, ie, m, cache, x + k + cxa,
-                                                                   y + cya)
                 else:
                     ok[:n] = False
                 for k in range(n):
