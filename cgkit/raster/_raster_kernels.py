@@ -91,7 +91,7 @@ def bin_fill_faces_kernel(rec_face, rec_xy, rec_plane, nf, kept, piece_off, widt
 
 
 #: Bin entries rasterized between two refreshes of the hierarchical z.
-GATHER = 256
+HIZ_CHUNK = 256
 
 #: Bounding-box width (pixels, minus one) from which rows are walked as exact spans
 #: (per sample); narrower triangles test every sample of their box rows without
@@ -237,7 +237,7 @@ def _raster_tile(tile, bxy, bpl, bins, tile_start, width, height, tsx, tsy, ntx,
     e1s = np.empty(ns, np.int64)
     e2s = np.empty(ns, np.int64)
     # hierarchical z (z-buffer mode): each block's farthest depth, refreshed after every
-    # gathered chunk for the blocks its triangles touched
+    # chunk of HIZ_CHUNK bin entries for the blocks its triangles touched
     hiz = mode == 0
     nbx = (tw + HIZ_BLOCK - 1) // HIZ_BLOCK
     bzmax = np.empty(nbx)
@@ -254,8 +254,8 @@ def _raster_tile(tile, bxy, bpl, bins, tile_start, width, height, tsx, tsy, ntx,
         sx_hi = max(sx_hi, sfx[s])
         sy_lo = min(sy_lo, sfy[s])
         sy_hi = max(sy_hi, sfy[s])
-    for g0 in range(b0, b1, GATHER):
-        g1 = min(g0 + GATHER, b1)
+    for g0 in range(b0, b1, HIZ_CHUNK):
+        g1 = min(g0 + HIZ_CHUNK, b1)
         for k in range(g0, g1):
             t = bins[k]
             x0, y0 = np.int64(bxy[k, 0]), np.int64(bxy[k, 1])
@@ -381,8 +381,9 @@ def raster_kernel(bxy, bpl, bins, tile_start, tile_order, width, height, tsx, ts
     """Visibility pass: per tile, rasterize its bin into a tile-local z-buffer.
 
     Bin entry ``k`` is record ``bins[k]`` with its snapped vertices ``bxy[k]``
-    and depth plane ``bpl[k]`` (copied there by the fill pass). ``depth_buf`` (H, W, S) float32 and ``id_buf`` (H, W, S) int32 hold the
-    current framebuffer state (earlier draw calls) and receive the result.
+    and depth plane ``bpl[k]`` (copied there by the fill pass). ``depth_buf``
+    (H, W, S) float32 and ``id_buf`` (H, W, S) int32 hold the current
+    framebuffer state (earlier draw calls) and receive the result.
     A sample is covered when all three edge functions, biased by -1 on edges
     the top-left rule does not own, are >= 0 (integers, exact). ``mode``
     0 (z-buffer): a covered sample is written when its depth is strictly
@@ -401,7 +402,7 @@ def raster_kernel(bxy, bpl, bins, tile_start, tile_order, width, height, tsx, ts
 
     Hierarchical z (z-buffer mode): each ``HIZ_BLOCK``-pixel-wide block of a
     tile keeps the farthest depth it holds, refreshed after every chunk of
-    ``GATHER`` records for the blocks the chunk touched (stale values are only
+    ``HIZ_CHUNK`` records for the blocks the chunk touched (stale values are only
     too far, so they skip less). A triangle whose depth plane, over its box's
     sample positions and less a bound on the rounding, is no nearer than that
     of every block it touches is skipped: none of its samples could pass the

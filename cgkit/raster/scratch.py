@@ -4,8 +4,8 @@ A render allocates per-vertex and per-record arrays (screen positions,
 fixed-point vertices, outcodes, triangle records, tile bins) that it drops
 when it returns: about 100 MB per call for a sphere of 1M triangles at
 1920x1080, 225 MB for a soup of 1M (its bins hold copies of the records).
-Fresh memory costs a page fault per page on first touch, and on a virtual machine that
-cost is high and variable (a 201 MB fill took 25-28 ms fresh against
+Fresh memory costs a page fault per page on first touch, and on a virtual
+machine that cost is high and variable (a 201 MB fill took 25-28 ms fresh against
 13-17 ms warm on this machine, and far more while the host was busy), so
 :func:`cgkit.raster.render` keeps those buffers between calls, per thread,
 and hands them out again.
