@@ -43,32 +43,19 @@ MAX_POLY = 12
 
 
 @jit(inline="always")
+def _outcode(x, y, z, w, gx, gy):
+    """The outcode bits of clip position (x, y, z, w) (set = outside), without branches."""
+    return ((NEAR if w - z < 0.0 else 0) | (EPSW if w < EPS_W else 0) | (FAR if w + z < 0.0 else 0)
+            | (RIGHT if x > w else 0) | (LEFT if x < -w else 0) | (TOP if y > w else 0)
+            | (BOTTOM if y < -w else 0) | (G_RIGHT if x > gx * w else 0) | (G_LEFT if x < -gx * w else 0)
+            | (G_TOP if y > gy * w else 0) | (G_BOTTOM if y < -gy * w else 0))
+
+
+@jit(inline="always")
 def _vertex(i, x, y, z, w, hw, hh, gx, gy, clipmask, vscr, vfix, vcode):
     """Outcode, screen position, depth, 1/w and snapped position of vertex ``i`` at
     clip position (x, y, z, w); returns 1 when its outcode has a bit in ``clipmask``."""
-    c = 0
-    if w - z < 0.0:
-        c |= NEAR
-    if w < EPS_W:
-        c |= EPSW
-    if w + z < 0.0:
-        c |= FAR
-    if x > w:
-        c |= RIGHT
-    if x < -w:
-        c |= LEFT
-    if y > w:
-        c |= TOP
-    if y < -w:
-        c |= BOTTOM
-    if x > gx * w:
-        c |= G_RIGHT
-    if x < -gx * w:
-        c |= G_LEFT
-    if y > gy * w:
-        c |= G_TOP
-    if y < -gy * w:
-        c |= G_BOTTOM
+    c = _outcode(x, y, z, w, gx, gy)
     vcode[i] = c
     if (c & (EPSW | GUARD_MASK)) == 0:
         iw = 1.0 / w
@@ -108,22 +95,87 @@ def vertex_kernel(clip, width, height, gx, gy, clipmask, vscr, vfix, vcode):
     return n_clip
 
 
+#: Vertices per chunk of :func:`transform_vertex_kernel` (its scratch stays in the L1 cache).
+VERTEX_CHUNK = 512
+
+
+@jit(inline="always")
+def _vertex_chunk(vertices, m, k, lo, n, hw, hh, gx, gy, clipmask, vscr, vfix, vcode, cx, cy, cz, cw, cc):
+    """:func:`_vertex` of the clip positions of vertices ``lo .. lo + n - 1`` in passes over
+    the chunk (transform; outcodes; divide and viewport; stores) whose loops have no
+    branches and vectorize (one fused loop does not). Same values as :func:`_vertex`.
+    Returns ``(n_clip, n_bad)`` of the chunk."""
+    for q in range(n):
+        x, y, z, w = _transform(vertices, m, lo + q, k)
+        cx[q] = x
+        cy[q] = y
+        cz[q] = z
+        cw[q] = w
+    n_clip = 0
+    n_bad = 0
+    for q in range(n):
+        x, y, z, w = cx[q], cy[q], cz[q], cw[q]
+        c = _outcode(x, y, z, w, gx, gy)
+        cc[q] = c
+        n_clip += 1 if (c & clipmask) != 0 else 0
+        n_bad += _n_nonfinite(x, y, z, w)
+    for q in range(n):  # (zeros where the vertex needs clipping, as _vertex)
+        good = (cc[q] & (EPSW | GUARD_MASK)) == 0
+        iw = 1.0 / cw[q]
+        sx = (cx[q] * iw + 1.0) * hw
+        sy = (cy[q] * iw + 1.0) * hh
+        sz = 0.5 - 0.5 * cz[q] * iw
+        cx[q] = sx if good else 0.0
+        cy[q] = sy if good else 0.0
+        cz[q] = sz if good else 0.0
+        cw[q] = iw if good else 0.0
+    for q in range(n):
+        i = lo + q
+        vscr[i, 0] = cx[q]
+        vscr[i, 1] = cy[q]
+        vscr[i, 2] = cz[q]
+        vscr[i, 3] = cw[q]
+        vfix[i, 0] = np.int32(np.floor(cx[q] * SUBPIXEL + 0.5))
+        vfix[i, 1] = np.int32(np.floor(cy[q] * SUBPIXEL + 0.5))
+        vcode[i] = cc[q]
+    return n_clip, n_bad
+
+
 @pjit
 def transform_vertex_kernel(vertices, m, width, height, gx, gy, clipmask, vscr, vfix, vcode):
     """:func:`vertex_kernel` of the clip positions ``m @ [v_i, 1]`` (``m @ v_i`` for
     (N, 4) vertices), computed on the fly with :func:`transform_kernel`'s arithmetic
     (bit-identical) and not stored. Returns ``(n_clip, n_bad)``: the vertices
-    needing clipping and the non-finite clip coordinates."""
+    needing clipping and the non-finite clip coordinates.
+
+    In chunks of ``VERTEX_CHUNK`` vertices (:func:`_vertex_chunk`), 16 runs of
+    consecutive chunks split between the threads. Against one fused loop over the
+    vertices, bit-identical, min of 12 in one process: soup of 3M vertices 20.1 ->
+    16.4 ms, sphere of 2M 13.3 -> 11.0 ms."""
     k = vertices.shape[1]
     hw = 0.5 * width
     hh = 0.5 * height
-    n_clip = 0
-    n_bad = 0
-    for i in prange(vertices.shape[0]):
-        x, y, z, w = _transform(vertices, m, i, k)
-        n_bad += _n_nonfinite(x, y, z, w)
-        n_clip += _vertex(i, x, y, z, w, hw, hh, gx, gy, clipmask, vscr, vfix, vcode)
-    return n_clip, n_bad
+    nv = vertices.shape[0]
+    nch = (nv + VERTEX_CHUNK - 1) // VERTEX_CHUNK
+    nt = 16
+    res = np.zeros((nt, 2), np.int64)
+    for t in prange(nt):
+        cx = np.empty(VERTEX_CHUNK)
+        cy = np.empty(VERTEX_CHUNK)
+        cz = np.empty(VERTEX_CHUNK)
+        cw = np.empty(VERTEX_CHUNK)
+        cc = np.empty(VERTEX_CHUNK, np.int32)
+        a = 0
+        b = 0
+        for ch in range(t * nch // nt, (t + 1) * nch // nt):
+            lo = ch * VERTEX_CHUNK
+            p, q = _vertex_chunk(vertices, m, k, lo, min(VERTEX_CHUNK, nv - lo), hw, hh, gx, gy, clipmask, vscr,
+                                 vfix, vcode, cx, cy, cz, cw, cc)
+            a += p
+            b += q
+        res[t, 0] = a
+        res[t, 1] = b
+    return res[:, 0].sum(), res[:, 1].sum()
 
 
 @jit(inline="always")

@@ -102,17 +102,19 @@ def test_packed_records_keep_draw_order_across_chunks_and_clipping(samples):
 
 @pytest.mark.parametrize("k", [3, 4])
 @pytest.mark.parametrize("clip_far", [False, True])
-def test_vertex_stage_from_positions_equals_the_vertex_pass_of_the_clip_positions(k, clip_far):
-    # render's vertex pass transforms on the fly (no clip array): bit-identical to transforming
-    # first and running the setup's vertex pass, counts included
+@pytest.mark.parametrize("n", [5000, 3, 1])
+def test_vertex_stage_from_positions_equals_the_vertex_pass_of_the_clip_positions(k, clip_far, n):
+    # render's vertex pass transforms on the fly (no clip array), in chunks of vertices
+    # (5000: a partial last chunk and fewer chunks than runs): bit-identical to
+    # transforming first and running the setup's vertex pass, counts included
     from cgkit.raster import _setup_kernels as K
     from cgkit.raster.setup import vertex_stage
     from cgkit.transform import Camera
 
     rng = np.random.default_rng(k)
-    v = rng.uniform(-3, 3, (5000, k))
+    v = rng.uniform(-3, 3, (n, k))
     if k == 4:
-        v[:, 3] = rng.uniform(0.2, 2.0, 5000)
+        v[:, 3] = rng.uniform(0.2, 2.0, n)
     m = Camera(eye=(0.5, 0.3, 2.0), near=0.3, far=4.0).model_view_projection()
     st = vertex_stage(np.ascontiguousarray(v), np.ascontiguousarray(m), 64, 48, clip_far=clip_far)
     clip = np.empty((len(v), 4))
@@ -122,10 +124,18 @@ def test_vertex_stage_from_positions_equals_the_vertex_pass_of_the_clip_position
     mask = K.NEAR | K.EPSW | K.GUARD_MASK | (K.FAR if clip_far else 0)
     vcode = np.empty(len(v), np.int32)
     gx, gy = 1.0 + 2.0 * K.GUARD_BAND / np.array([64, 48])
-    n_clip = K.vertex_kernel(clip, 64, 48, gx, gy, mask, np.empty((len(v), 4)), np.empty((len(v), 2), np.int32),
-                             vcode)
+    vscr = np.empty((len(v), 4))
+    vfix = np.empty((len(v), 2), np.int32)
+    n_clip = K.vertex_kernel(clip, 64, 48, gx, gy, mask, vscr, vfix, vcode)
     np.testing.assert_array_equal(st.vcode, vcode)
-    assert st.n_clip == n_clip > 100
+    np.testing.assert_array_equal(st.vscr, vscr)
+    np.testing.assert_array_equal(st.vfix, vfix)
+    assert st.n_clip == n_clip
+    if n > 1000:
+        assert n_clip > 100 and (vcode == 0).sum() > 100
+        assert K.VERTEX_CHUNK < n < 16 * K.VERTEX_CHUNK and n % K.VERTEX_CHUNK
+    if n < 8:
+        return
     bad = v.copy()
     bad[7, 1] = np.nan
     assert vertex_stage(bad, np.ascontiguousarray(m), 64, 48).n_bad == 4  # all four clip coordinates
