@@ -112,17 +112,24 @@ BOX_MIN_MULTI = 2
 XOFF = np.arange(SPAN_MIN + 4, dtype=np.float64)
 
 
-#: Hierarchical z: width in pixels of the tile blocks whose farthest depth is kept. In
-#: z-buffer mode a triangle whose nearest possible depth over its box is no nearer than
-#: every block it touches cannot pass the depth test anywhere and is skipped.
-HIZ_BLOCK = 16
+#: Hierarchical z: log2 of the width in pixels of the tile blocks whose farthest depth is
+#: kept, with one sample and with several. In z-buffer mode a triangle whose nearest
+#: possible depth over its box is no nearer than every block it touches cannot pass the
+#: depth test anywhere and is skipped. Narrower blocks keep tighter bounds and skip more
+#: of a soup's hidden triangles, at the price of more blocks to refresh. Visibility pass
+#: alone, one process, blocks 16 -> 4 px: soup of 1M 1 spp at 512^2 47.1 -> 43.3 ms,
+#: 1080p 101.5 -> 95.9 ms, 4096^2 700 -> 606 ms, spheres of 1M and 4M unchanged; with 4
+#: samples 4 px gains at 512^2 and 1080p (144 -> 136, 337 -> 319 ms) but loses at 4096^2
+#: (2.94 -> 3.14 s), where 8 px holds even (2.90 / 2.88 s) and still gains at 1080p (327 ms).
+HIZ_SHIFT = 2
+HIZ_SHIFT_MULTI = 3
 
 
 @jit(inline="always")
-def _block_zmax(zb, b, tw, th, plane, ns):
-    """The farthest depth held in block ``b`` of a tile's sample planes."""
-    x0 = b * HIZ_BLOCK
-    x1 = min(x0 + HIZ_BLOCK, tw)
+def _block_zmax(zb, b, sh, tw, th, plane, ns):
+    """The farthest depth held in block ``b`` (``2**sh`` pixels wide) of a tile's sample planes."""
+    x0 = b << sh
+    x1 = min(x0 + (1 << sh), tw)
     m = np.float32(-np.inf)
     for s in range(ns):
         for yy in range(th):
@@ -239,12 +246,13 @@ def _raster_tile(tile, bxy, bpl, bins, tile_start, width, height, tsx, tsy, ntx,
     # hierarchical z (z-buffer mode): each block's farthest depth, refreshed after every
     # chunk of HIZ_CHUNK bin entries for the blocks its triangles touched
     hiz = mode == 0
-    nbx = (tw + HIZ_BLOCK - 1) // HIZ_BLOCK
+    sh = HIZ_SHIFT if ns == 1 else HIZ_SHIFT_MULTI
+    nbx = (tw + (1 << sh) - 1) >> sh
     bzmax = np.empty(nbx)
     dirty = np.zeros(nbx, np.bool_)
     if hiz:
         for bb in range(nbx):
-            bzmax[bb] = 1.0 if fresh else _block_zmax(zb, bb, tw, th, plane, ns)
+            bzmax[bb] = 1.0 if fresh else _block_zmax(zb, bb, sh, tw, th, plane, ns)
     sx_lo = sfx[0]
     sx_hi = sfx[0]
     sy_lo = sfy[0]
@@ -275,8 +283,8 @@ def _raster_tile(tile, bxy, bpl, bins, tile_start, width, height, tsx, tsy, ntx,
             pb = bpl[k, 1]
             pc = bpl[k, 2]
             if hiz:
-                bx0 = (px0 - tx0) // HIZ_BLOCK
-                bx1 = (px1 - tx0) // HIZ_BLOCK
+                bx0 = (px0 - tx0) >> sh
+                bx1 = (px1 - tx0) >> sh
                 zfar = bzmax[bx0]
                 for bb in range(bx0 + 1, bx1 + 1):
                     zfar = max(zfar, bzmax[bb])
@@ -368,7 +376,7 @@ def _raster_tile(tile, bxy, bpl, bins, tile_start, width, height, tsx, tsy, ntx,
         if hiz and g1 < b1:  # (after the last chunk nothing reads them)
             for bb in range(nbx):
                 if dirty[bb]:
-                    bzmax[bb] = _block_zmax(zb, bb, tw, th, plane, ns)
+                    bzmax[bb] = _block_zmax(zb, bb, sh, tw, th, plane, ns)
                     dirty[bb] = False
     for yy in range(th):  # tile rows back into the framebuffer rows, the planes interleaved
         o = (ty0 + yy) * stride + tx0 * ns
@@ -400,13 +408,15 @@ def raster_kernel(bxy, bpl, bins, tile_start, tile_order, width, height, tsx, ts
     samples, boxes under ``BOX_MIN_MULTI`` px and the other modes take the
     per-sample loop). Hence the tile buffers hold one plane per sample.
 
-    Hierarchical z (z-buffer mode): each ``HIZ_BLOCK``-pixel-wide block of a
-    tile keeps the farthest depth it holds, refreshed after every chunk of
-    ``HIZ_CHUNK`` records for the blocks the chunk touched (stale values are only
-    too far, so they skip less). A triangle whose depth plane, over its box's
-    sample positions and less a bound on the rounding, is no nearer than that
-    of every block it touches is skipped: none of its samples could pass the
-    strict test. Soup of 1M at 4096^2: pass 1360 -> 810 ms; spheres unchanged.
+    Hierarchical z (z-buffer mode): each block of a tile (``2**HIZ_SHIFT``
+    pixels wide, ``2**HIZ_SHIFT_MULTI`` with several samples) keeps the farthest
+    depth it holds, refreshed after every chunk of ``HIZ_CHUNK`` records for the
+    blocks the chunk touched (stale values are only too far, so they skip less).
+    A triangle whose depth plane, over its box's sample positions and less a
+    bound on the rounding, is no nearer than that of every block it touches is
+    skipped: none of its samples could pass the strict test. Soup of 1M at
+    4096^2: pass 1360 -> 810 ms (16 px blocks), 700 -> 606 ms (4 px); spheres
+    unchanged.
     """
     ns = sox.shape[0]
     ntiles = tile_order.shape[0]
