@@ -35,16 +35,16 @@ def bin_count_kernel(rec_face, rec_xy, order, width, height, tsx, tsy, ntx, oxmi
 
 @jit(inline="always")
 def _fill_tiles(rec_xy, rec_plane, t, width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, pos, bins, bxy, bpl,
-                c):
-    """Append record ``t`` to the bins of the tiles it touches, at ``pos[c, tile]``: its
-    index into ``bins``, a copy of its vertices and depth plane into ``bxy`` and ``bpl``
-    (so that the visibility pass reads each tile's records in sequence)."""
+                c, off=0):
+    """Append record ``t`` to the bins of the tiles it touches, at ``pos[c, off + tile]``:
+    its index into ``bins``, a copy of its vertices and depth plane into ``bxy`` and
+    ``bpl`` (so that the visibility pass reads each tile's records in sequence)."""
     px0, px1, py0, py1 = pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
     if px0 > px1 or py0 > py1:
         return
     for ty in range(py0 // tsy, py1 // tsy + 1):
         for tx in range(px0 // tsx, px1 // tsx + 1):
-            k = ty * ntx + tx
+            k = off + ty * ntx + tx
             e = pos[c, k]
             bins[e] = t
             for q in range(6):
@@ -70,19 +70,22 @@ def bin_fill_kernel(rec_face, rec_xy, rec_plane, order, width, height, tsx, tsy,
 
 
 @pjit
-def bin_fill_faces_kernel(rec_face, rec_xy, rec_plane, nf, kept, piece_off, width, height, tsx, tsy, ntx,
-                          oxmin, oxmax, oymin, oymax, pos, bins, bxy, bpl):
+def bin_fill_faces_kernel(rec_face, rec_map, rec_xy, rec_plane, nf, kept, piece_off, width, height, tsx, tsy, ntx,
+                          oxmin, oxmax, oymin, oymax, split, pos, bins, bxy, bpl):
     """Fill pass matching the count fused into the setup's ``face_kernel``: the same
     face chunks, each chunk's packed slots, a clipped face's pieces at its marked
-    slot, in draw order."""
+    slot, in draw order; with ``split``, records whose winding was flipped
+    (``rec_map`` -2) into their tiles' second part (``pos[c, T + tile]``, ``T``
+    tiles)."""
     nchunks = pos.shape[0]
+    nt = pos.shape[1] // 2 if split else 0
     for c in prange(nchunks):
         s0 = c * nf // nchunks
         for s in range(s0, s0 + kept[c]):
             code = rec_face[s]
             if code >= 0:
                 _fill_tiles(rec_xy, rec_plane, np.int64(s), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax,
-                            pos, bins, bxy, bpl, c)
+                            pos, bins, bxy, bpl, c, nt if rec_map[s] == -2 else 0)
             elif code <= -2:
                 i = -2 - code
                 for t in range(nf + piece_off[i], nf + piece_off[i + 1]):
@@ -204,13 +207,30 @@ def _span(r, step, k0, k1):
 
 
 @jit
-def _raster_tile(tile, bxy, bpl, bins, tile_start, width, height, tsx, tsy, ntx, sox, soy, sfx, sfy,
+def _box_row_ties(zb, ib, row, n4, n, r0, r1, r2, step0, step1, step2, pa, xb, dy, pc, tid):
+    """One box row of :func:`_raster_tile`'s branch-free path for a record that also wins
+    the samples of equal depth held by a larger id (the bin's second part)."""
+    zr = zb[row:row + n4]
+    ir = ib[row:row + n4]
+    for k in range(n4):
+        inside = (((r0 + k * step0) | (r1 + k * step1) | (r2 + k * step2)) >= 0) & (k < n)
+        d = np.float32(pa * (xb + XOFF[k]) + dy + pc)
+        z = zr[k]
+        i = ir[k]
+        c = inside & ((d < z) | ((d == z) & (tid < i)))
+        zr[k] = d if c else z
+        ir[k] = tid if c else i
+
+
+@jit
+def _raster_tile(tile, bxy, bpl, bins, tile_start, tile_split, width, height, tsx, tsy, ntx, sox, soy, sfx, sfy,
                  mode, fresh, id_base, dflat, iflat, stride):
     """One tile of :func:`raster_kernel` (a function of its own, compiled once: the parallel
     loop's analysis passes need not look into it, which keeps the kernel's compile time down)."""
     ns = sox.shape[0]
     b0 = tile_start[tile]
     b1 = tile_start[tile + 1]
+    bsplit = tile_split[tile]
     if b0 == b1 and not fresh:
         return
     tx0 = (tile % ntx) * tsx
@@ -262,134 +282,156 @@ def _raster_tile(tile, bxy, bpl, bins, tile_start, width, height, tsx, tsy, ntx,
         sx_hi = max(sx_hi, sfx[s])
         sy_lo = min(sy_lo, sfy[s])
         sy_hi = max(sy_hi, sfy[s])
-    for g0 in range(b0, b1, HIZ_CHUNK):
-        g1 = min(g0 + HIZ_CHUNK, b1)
-        for k in range(g0, g1):
-            t = bins[k]
-            x0, y0 = np.int64(bxy[k, 0]), np.int64(bxy[k, 1])
-            x1, y1 = np.int64(bxy[k, 2]), np.int64(bxy[k, 3])
-            x2, y2 = np.int64(bxy[k, 4]), np.int64(bxy[k, 5])
-            lo_x = min(x0, min(x1, x2))
-            hi_x = max(x0, max(x1, x2))
-            lo_y = min(y0, min(y1, y2))
-            hi_y = max(y0, max(y1, y2))
-            px0 = max(lo_x // SUBPIXEL, tx0)
-            px1 = min(hi_x // SUBPIXEL, tx1)
-            py0 = max(lo_y // SUBPIXEL, ty0)
-            py1 = min(hi_y // SUBPIXEL, ty1)
-            if px0 > px1 or py0 > py1:
-                continue
-            pa = bpl[k, 0]
-            pb = bpl[k, 1]
-            pc = bpl[k, 2]
-            if hiz:
-                bx0 = (px0 - tx0) >> sh
-                bx1 = (px1 - tx0) >> sh
-                zfar = bzmax[bx0]
-                for bb in range(bx0 + 1, bx1 + 1):
-                    zfar = max(zfar, bzmax[bb])
-                # the plane's minimum over the box's sample positions, less a bound on the
-                # rounding of the depth expressions below (each at most a few ulps of the
-                # sum of the magnitudes): no sample of the box gets a depth below it
-                xl = px0 + sx_lo
-                xh = px1 + sx_hi
-                yl = py0 + sy_lo
-                yh = py1 + sy_hi
-                near = pc + min(pa * xl, pa * xh) + min(pb * yl, pb * yh)
-                slack = 1e-14 * (abs(pa) * max(abs(xl), abs(xh)) + abs(pb) * max(abs(yl), abs(yh)) + abs(pc))
-                if near - slack >= zfar:
-                    continue
-                for bb in range(bx0, bx1 + 1):
-                    dirty[bb] = True
-            a0, b0_, c0, a1, b1_, c1, a2, b2_, c2 = edge_functions(x0, y0, x1, y1, x2, y2)
-            for s in range(ns):
-                e0s[s] = a0 * sox[s] + b0_ * soy[s]
-                e1s[s] = a1 * sox[s] + b1_ * soy[s]
-                e2s[s] = a2 * sox[s] + b2_ * soy[s]
-            step0 = a0 << SUBPIXEL_BITS
-            step1 = a1 << SUBPIXEL_BITS
-            step2 = a2 << SUBPIXEL_BITS
-            tid = np.int32(t + id_base)
-            if mode == 0 and px1 - px0 >= SPAN_MIN:
-                # the covered span of each row (per sample) follows exactly from the three edge
-                # functions (_span); its samples need only the depth test
-                n = px1 - px0 + 1
-                for py in range(py0, py1 + 1):
-                    r0, r1, r2 = _row_edges(a0, b0_, c0, a1, b1_, c1, a2, b2_, c2, px0, py)
-                    row = (py - ty0) * tw - tx0 + px0
-                    for s in range(ns):
-                        k0, k1 = _span(r0 + e0s[s], step0, 0, n - 1)
-                        k0, k1 = _span(r1 + e1s[s], step1, k0, k1)
-                        k0, k1 = _span(r2 + e2s[s], step2, k0, k1)
-                        cx = sfx[s]
-                        dy = pb * (py + sfy[s])  # the depth below is summed in the per-sample path's order
-                        for k in range(k0, k1 + 1):
-                            d = np.float32(pa * (px0 + k + cx) + dy + pc)
-                            q = s * plane + row + k
-                            if d < zb[q]:
-                                zb[q] = d
-                                ib[q] = tid
-                continue
-            if mode == 0 and (ns == 1 or px1 - px0 >= BOX_MIN_MULTI):
-                # narrower triangle: each sample plane's box rows in whole groups of 4 pixels,
-                # tested and written without branches so that the loop vectorizes (masked
-                # lanes, the pixels past the box included, keep their values)
-                n = px1 - px0 + 1
-                n4 = (n + 3) & ~3
-                for s in range(ns):
-                    xb = px0 + sfx[s]
-                    for py in range(py0, py1 + 1):
-                        r0, r1, r2 = _row_edges(a0, b0_, c0 + e0s[s], a1, b1_, c1 + e1s[s], a2, b2_,
-                                                c2 + e2s[s], px0, py)
-                        row = s * plane + (py - ty0) * tw - tx0 + px0
-                        dy = pb * (py + sfy[s])
-                        zr = zb[row:row + n4]
-                        ir = ib[row:row + n4]
-                        for k in range(n4):
-                            inside = (((r0 + k * step0) | (r1 + k * step1) | (r2 + k * step2)) >= 0) & (k < n)
-                            d = np.float32(pa * (xb + XOFF[k]) + dy + pc)
-                            z = zr[k]
-                            c = inside & (d < z)
-                            zr[k] = d if c else z
-                            ir[k] = tid if c else ir[k]
-                continue
-            for py in range(py0, py1 + 1):
-                r0, r1, r2 = _row_edges(a0, b0_, c0, a1, b1_, c1, a2, b2_, c2, px0, py)
-                row = (py - ty0) * tw - tx0
-                for px in range(px0, px1 + 1):
-                    for s in range(ns):
-                        e0 = r0 + e0s[s]
-                        e1 = r1 + e1s[s]
-                        e2 = r2 + e2s[s]
-                        if (e0 | e1 | e2) >= 0:
-                            q = s * plane + row + px
-                            if mode == 2:
-                                ib[q] += 1
-                                continue
-                            d = np.float32(pa * (px + sfx[s]) + pb * (py + sfy[s]) + pc)
-                            if d < zb[q] or mode == 1:
-                                zb[q] = d
-                                ib[q] = tid
-                    r0 += step0
-                    r1 += step1
-                    r2 += step2
-        if hiz and g1 < b1:  # (after the last chunk nothing reads them)
+    for part in range(2):
+        # part 0: the bin's entries up to bsplit; part 1: those after it (the records whose
+        # winding was flipped, in z-buffer mode), which also win the samples of equal depth
+        # held by a record drawn after them: one of this draw call with a larger id (no
+        # face was clipped, so ids follow draw order; earlier draw calls' ids are smaller)
+        ties = part == 1
+        p0 = b0 if part == 0 else bsplit
+        p1 = bsplit if part == 0 else b1
+        if ties and hiz and p0 < p1:
             for bb in range(nbx):
                 if dirty[bb]:
                     bzmax[bb] = _block_zmax(zb, bb, sh, tw, th, plane, ns)
                     dirty[bb] = False
+        for g0 in range(p0, p1, HIZ_CHUNK):
+            g1 = min(g0 + HIZ_CHUNK, p1)
+            for k in range(g0, g1):
+                t = bins[k]
+                x0, y0 = np.int64(bxy[k, 0]), np.int64(bxy[k, 1])
+                x1, y1 = np.int64(bxy[k, 2]), np.int64(bxy[k, 3])
+                x2, y2 = np.int64(bxy[k, 4]), np.int64(bxy[k, 5])
+                lo_x = min(x0, min(x1, x2))
+                hi_x = max(x0, max(x1, x2))
+                lo_y = min(y0, min(y1, y2))
+                hi_y = max(y0, max(y1, y2))
+                px0 = max(lo_x // SUBPIXEL, tx0)
+                px1 = min(hi_x // SUBPIXEL, tx1)
+                py0 = max(lo_y // SUBPIXEL, ty0)
+                py1 = min(hi_y // SUBPIXEL, ty1)
+                if px0 > px1 or py0 > py1:
+                    continue
+                pa = bpl[k, 0]
+                pb = bpl[k, 1]
+                pc = bpl[k, 2]
+                if hiz:
+                    bx0 = (px0 - tx0) >> sh
+                    bx1 = (px1 - tx0) >> sh
+                    zfar = bzmax[bx0]
+                    for bb in range(bx0 + 1, bx1 + 1):
+                        zfar = max(zfar, bzmax[bb])
+                    # the plane's minimum over the box's sample positions, less a bound on the
+                    # rounding of the depth expressions below (each at most a few ulps of the
+                    # sum of the magnitudes): no sample of the box gets a depth below it
+                    xl = px0 + sx_lo
+                    xh = px1 + sx_hi
+                    yl = py0 + sy_lo
+                    yh = py1 + sy_hi
+                    near = pc + min(pa * xl, pa * xh) + min(pb * yl, pb * yh)
+                    slack = 1e-14 * (abs(pa) * max(abs(xl), abs(xh)) + abs(pb) * max(abs(yl), abs(yh)) + abs(pc))
+                    # with ties a depth equal to the farthest may still win: then skip only
+                    # when the bound rounds (to float32, as the depths) to a farther value
+                    lim = near - slack
+                    if lim >= zfar and not (ties and np.float32(lim) <= zfar):
+                        continue
+                    for bb in range(bx0, bx1 + 1):
+                        dirty[bb] = True
+                a0, b0_, c0, a1, b1_, c1, a2, b2_, c2 = edge_functions(x0, y0, x1, y1, x2, y2)
+                for s in range(ns):
+                    e0s[s] = a0 * sox[s] + b0_ * soy[s]
+                    e1s[s] = a1 * sox[s] + b1_ * soy[s]
+                    e2s[s] = a2 * sox[s] + b2_ * soy[s]
+                step0 = a0 << SUBPIXEL_BITS
+                step1 = a1 << SUBPIXEL_BITS
+                step2 = a2 << SUBPIXEL_BITS
+                tid = np.int32(t + id_base)
+                if mode == 0 and px1 - px0 >= SPAN_MIN:
+                    # the covered span of each row (per sample) follows exactly from the three edge
+                    # functions (_span); its samples need only the depth test
+                    n = px1 - px0 + 1
+                    for py in range(py0, py1 + 1):
+                        r0, r1, r2 = _row_edges(a0, b0_, c0, a1, b1_, c1, a2, b2_, c2, px0, py)
+                        row = (py - ty0) * tw - tx0 + px0
+                        for s in range(ns):
+                            k0, k1 = _span(r0 + e0s[s], step0, 0, n - 1)
+                            k0, k1 = _span(r1 + e1s[s], step1, k0, k1)
+                            k0, k1 = _span(r2 + e2s[s], step2, k0, k1)
+                            cx = sfx[s]
+                            dy = pb * (py + sfy[s])  # the depth below is summed in the per-sample path's order
+                            for k in range(k0, k1 + 1):
+                                d = np.float32(pa * (px0 + k + cx) + dy + pc)
+                                q = s * plane + row + k
+                                if d < zb[q] or (ties and d == zb[q] and tid < ib[q]):
+                                    zb[q] = d
+                                    ib[q] = tid
+                    continue
+                if mode == 0 and (ns == 1 or px1 - px0 >= BOX_MIN_MULTI):
+                    # narrower triangle: each sample plane's box rows in whole groups of 4 pixels,
+                    # tested and written without branches so that the loop vectorizes (masked
+                    # lanes, the pixels past the box included, keep their values)
+                    n = px1 - px0 + 1
+                    n4 = (n + 3) & ~3
+                    for s in range(ns):
+                        xb = px0 + sfx[s]
+                        for py in range(py0, py1 + 1):
+                            r0, r1, r2 = _row_edges(a0, b0_, c0 + e0s[s], a1, b1_, c1 + e1s[s], a2, b2_,
+                                                    c2 + e2s[s], px0, py)
+                            row = s * plane + (py - ty0) * tw - tx0 + px0
+                            dy = pb * (py + sfy[s])
+                            if ties:  # (a function of its own: a second copy here slows the first part's)
+                                _box_row_ties(zb, ib, row, n4, n, r0, r1, r2, step0, step1, step2, pa, xb, dy, pc,
+                                              tid)
+                                continue
+                            zr = zb[row:row + n4]
+                            ir = ib[row:row + n4]
+                            for k in range(n4):
+                                inside = (((r0 + k * step0) | (r1 + k * step1) | (r2 + k * step2)) >= 0) & (k < n)
+                                d = np.float32(pa * (xb + XOFF[k]) + dy + pc)
+                                z = zr[k]
+                                c = inside & (d < z)
+                                zr[k] = d if c else z
+                                ir[k] = tid if c else ir[k]
+                    continue
+                for py in range(py0, py1 + 1):
+                    r0, r1, r2 = _row_edges(a0, b0_, c0, a1, b1_, c1, a2, b2_, c2, px0, py)
+                    row = (py - ty0) * tw - tx0
+                    for px in range(px0, px1 + 1):
+                        for s in range(ns):
+                            e0 = r0 + e0s[s]
+                            e1 = r1 + e1s[s]
+                            e2 = r2 + e2s[s]
+                            if (e0 | e1 | e2) >= 0:
+                                q = s * plane + row + px
+                                if mode == 2:
+                                    ib[q] += 1
+                                    continue
+                                d = np.float32(pa * (px + sfx[s]) + pb * (py + sfy[s]) + pc)
+                                if d < zb[q] or mode == 1 or (ties and d == zb[q] and tid < ib[q]):
+                                    zb[q] = d
+                                    ib[q] = tid
+                        r0 += step0
+                        r1 += step1
+                        r2 += step2
+            if hiz and g1 < p1:  # (after the last chunk of the part nothing reads them)
+                for bb in range(nbx):
+                    if dirty[bb]:
+                        bzmax[bb] = _block_zmax(zb, bb, sh, tw, th, plane, ns)
+                        dirty[bb] = False
     for yy in range(th):  # tile rows back into the framebuffer rows, the planes interleaved
         o = (ty0 + yy) * stride + tx0 * ns
         _interleave(zb, ib, yy * tw, plane, tw, ns, dflat, iflat, o)
 
 
 @pjit
-def raster_kernel(bxy, bpl, bins, tile_start, tile_order, width, height, tsx, tsy, ntx,
+def raster_kernel(bxy, bpl, bins, tile_start, tile_split, tile_order, width, height, tsx, tsy, ntx,
                   sox, soy, sfx, sfy, mode, fresh, id_base, depth_buf, id_buf):
     """Visibility pass: per tile, rasterize its bin into a tile-local z-buffer.
 
     Bin entry ``k`` is record ``bins[k]`` with its snapped vertices ``bxy[k]``
-    and depth plane ``bpl[k]`` (copied there by the fill pass). ``depth_buf``
+    and depth plane ``bpl[k]`` (copied there by the fill pass); tile ``i``'s
+    bin is ``tile_start[i] .. tile_start[i + 1] - 1``, each of its two parts
+    (split at ``tile_split[i]``) in draw order. ``depth_buf``
     (H, W, S) float32 and ``id_buf`` (H, W, S) int32 hold the current
     framebuffer state (earlier draw calls) and receive the result.
     A sample is covered when all three edge functions, biased by -1 on edges
@@ -400,6 +442,18 @@ def raster_kernel(bxy, bpl, bins, tile_start, tile_order, width, height, tsx, ts
     ``id_buf`` counts the triangles covering each sample, depth untouched.
     With ``fresh`` the buffers are not read: every tile (also those with an
     empty bin) starts from the clear values (depth 1, id -1) and is written.
+
+    Two parts per bin (z-buffer mode; the other modes give an empty second
+    part): the fill pass puts a draw call's records whose winding was flipped
+    (back faces, for a mesh wound counter-clockwise) after the others, so that
+    the hierarchical z, refreshed between the parts, skips what the front faces
+    hide. The result stays that of drawing in order: the second part's records
+    also win the samples of equal depth held by a record drawn after them, one
+    with a larger id (the fill pass splits only draw calls without clipped
+    faces, whose ids follow draw order; :func:`.visibility.flipped_behind`
+    decides). Pass alone, one process, against drawing in order: spheres of 1M
+    at 4096^2 121 -> 81 ms, 4M at 4096^2 197 -> 129 ms, 1M at 1080p 4x 81 ->
+    54 ms; the soup of 1M (not split) 1-3% slower (101.5 -> 103.1 ms at 1080p).
 
     Three ways through a triangle's box, all with the same per-sample values:
     in z-buffer mode, boxes from ``SPAN_MIN`` px wide walk each row's exact
@@ -425,5 +479,5 @@ def raster_kernel(bxy, bpl, bins, tile_start, tile_order, width, height, tsx, ts
     iflat = id_buf.reshape(-1)
     stride = depth_buf.shape[1] * ns
     for j in prange(ntiles):
-        _raster_tile(tile_order[j], bxy, bpl, bins, tile_start, width, height, tsx, tsy, ntx, sox, soy,
+        _raster_tile(tile_order[j], bxy, bpl, bins, tile_start, tile_split, width, height, tsx, tsy, ntx, sox, soy,
                      sfx, sfy, mode, fresh, id_base, dflat, iflat, stride)

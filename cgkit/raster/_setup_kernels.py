@@ -486,12 +486,12 @@ def count_tiles(rec_xy, t, width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oy
 
 
 @jit(inline="always")
-def count_range(px0, px1, py0, py1, tsx, tsy, ntx, counts, c):
-    """Add one to ``counts[c, tile]`` of every ``tsx`` x ``tsy`` tile that pixels
+def count_range(px0, px1, py0, py1, tsx, tsy, ntx, counts, c, off=0):
+    """Add one to ``counts[c, off + tile]`` of every ``tsx`` x ``tsy`` tile that pixels
     ``[px0, px1] x [py0, py1]`` touch."""
     for ty in range(py0 // tsy, py1 // tsy + 1):
         for tx in range(px0 // tsx, px1 // tsx + 1):
-            counts[c, ty * ntx + tx] += 1
+            counts[c, off + ty * ntx + tx] += 1
 
 
 @pjit
@@ -514,13 +514,18 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
     the records that exist (a dense mesh keeps a fifth of its faces).
 
     With binning, each record is also counted into ``counts[chunk, tile]``
-    for the ``tsx`` x ``tsy`` tiles its sample bounding box touches (the binning
-    count pass, fused here; pass a (0, 0) ``counts`` to skip it).
+    (``counts[chunk, T + tile]`` for a record whose winding was flipped, ``T``
+    tiles, when no face is clipped) for the ``tsx`` x ``tsy`` tiles its sample
+    bounding box touches (the binning count pass, fused here; pass a (0, 0)
+    ``counts`` to skip it). The visibility pass rasterizes each tile's flipped
+    records after the others.
     """
     nf = faces.shape[0]
     nv = np.uint64(vcode.shape[0])
     nchunks = kept.shape[0]
     binning = counts.shape[0] > 0
+    # flipped records counted apart (after the tiles' others) unless a face is clipped
+    nt = counts.shape[1] // 2 if piece_off[piece_off.shape[0] - 1] == 0 else 0
     for c in prange(nchunks):
         f0 = c * nf // nchunks
         f1 = (c + 1) * nf // nchunks
@@ -587,7 +592,7 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
                               vscr[i2, 0], vscr[i2, 1], vscr[i1, 0], vscr[i1, 1], rec_face, rec_map, rec_xy,
                               rec_plane)
             if binning:  # the sample bounding box found above is the record's pixel range
-                count_range(sx0, sx1, sy0, sy1, tsx, tsy, ntx, counts, c)
+                count_range(sx0, sx1, sy0, sy1, tsx, tsy, ntx, counts, c, 0 if r == 1 else nt)
             t += 1
         kept[c] = t - f0 if in_range else -1
         for e in range(t, f1):

@@ -45,8 +45,10 @@ class Geometry:
         Slots used by each face chunk (records packed from the chunk's first
         slot; see :func:`._setup_kernels.face_kernel`).
     binning, bin_counts
-        The binning parameters and the count pass result ``(nchunks, tiles)``
-        when :func:`triangle_setup` was asked to bin, else None.
+        The binning parameters and the count pass result ``(nchunks, 2 tiles)``
+        (per tile the records kept in their winding, then those flipped; none
+        flipped when a face was clipped) when :func:`triangle_setup` was asked
+        to bin, else None.
     """
 
     faces: np.ndarray
@@ -205,7 +207,7 @@ def triangle_setup(clip, faces, width, height, *, cull_backfaces=False, clip_far
     if binning is not None:
         (tsx, tsy), nchunks, qoff = binning
         ntx = -(-width // tsx)
-        bin_counts = np.zeros((nchunks, ntx * -(-height // tsy)), np.int64)
+        bin_counts = np.zeros((nchunks, 2 * ntx * -(-height // tsy)), np.int64)  # records kept, then flipped
         sox, soy, lims = sample_arrays(qoff)
     else:
         tsx, tsy, lims, ntx, nchunks = 1, 1, (0, 0, 0, 0), 1, 1

@@ -102,8 +102,36 @@ def painter_order(geometry):
     return valid[np.argsort(-key, kind="stable")].astype(np.int32)
 
 
+#: Records sampled by :func:`flipped_behind`.
+FLIP_SAMPLES = 4096
+
+
+def flipped_behind(geometry):
+    """Whether a draw call's records whose winding was flipped (back faces of a mesh
+    wound counter-clockwise) lie behind its other records: their mean depth, at the
+    centroids of up to ``FLIP_SAMPLES`` records spread over the draw call, exceeds the
+    others' by a quarter of the depths' standard deviation, each kind holding at least
+    a twentieth of the sample. True for a closed mesh seen from outside, whose back
+    faces the front faces hide; False for a triangle soup (windings independent of
+    depth) or a draw call with clipped faces (their pieces break the id order that
+    :func:`visibility_pass` relies on when it draws the flipped records last)."""
+    nf = geometry.faces.shape[0]
+    if nf == 0 or geometry.piece_off is None or geometry.piece_off[-1] != 0:
+        return False
+    s = np.arange(0, nf, max(1, nf // FLIP_SAMPLES))
+    s = s[geometry.rec_face[s] >= 0]
+    flip = geometry.rec_map[s] == -2
+    nflip = int(flip.sum())
+    if s.size == 0 or min(nflip, s.size - nflip) * 20 < s.size:
+        return False
+    xy = geometry.rec_xy[s].astype(np.float64) / (1 << 8)
+    p = geometry.rec_plane[s]
+    d = p[:, 0] * xy[:, 0::2].mean(axis=1) + p[:, 1] * xy[:, 1::2].mean(axis=1) + p[:, 2]
+    return bool(d[flip].mean() - d[~flip].mean() > 0.25 * d.std())
+
+
 def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mode="zbuffer", tile_size=None,
-                    fresh=False, alloc=np.empty):
+                    fresh=False, alloc=np.empty, flipped_last=None):
     """Rasterize one draw call's records into the sample buffers (in place).
 
     Parameters
@@ -126,6 +154,12 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     alloc : callable, optional
         ``alloc(shape, dtype)`` makes the tile bins (``np.empty``, or a
         :mod:`.scratch` session).
+    flipped_last : bool or None, optional
+        Z-buffer mode with the setup's fused count: rasterize each tile's
+        flipped records after its others, so that the hierarchical z skips the
+        back faces the front faces hide (the result is the same either way:
+        see :func:`._raster_kernels.raster_kernel`). None (default): when
+        :func:`flipped_behind`; never for a draw call with clipped faces.
     """
     h, w, s = depth_buf.shape
     if order.shape[0] == 0 and not fresh:
@@ -140,30 +174,40 @@ def visibility_pass(geometry, order, offsets, depth_buf, id_buf, id_base, *, mod
     sfy = np.ascontiguousarray(offsets[:, 1], dtype=np.float64)
     fused = (mode == "zbuffer" and order is geometry.order
              and geometry.binning == (ts, chunks_for(geometry.faces.shape[0]), qoff))
-    if fused:  # the count pass ran inside the setup pass
+    split = False
+    if fused:  # the count pass ran inside the setup pass: per tile the records kept, then the flipped ones
         counts = geometry.bin_counts
+        split = bool(geometry.piece_off[-1] == 0 and (flipped_behind(geometry) if flipped_last is None
+                                                       else flipped_last))
+        if not split:
+            counts = counts[:, :ntiles] + counts[:, ntiles:]
+        kept_n = counts[:, :ntiles].sum(axis=0)
+        per_tile = kept_n + (counts[:, ntiles:].sum(axis=0) if split else 0)
     else:
         counts = np.zeros((chunks_for(order.shape[0]), ntiles), np.int64)
         R.bin_count_kernel(geometry.rec_face, geometry.rec_xy, order, w, h, tsx, tsy, ntx, *lims, counts)
-    per_tile = counts.sum(axis=0)
+        per_tile = kept_n = counts.sum(axis=0)
     tile_start = np.zeros(ntiles + 1, np.int64)
     np.cumsum(per_tile, out=tile_start[1:])
-    # exclusive prefix sum in (tile, chunk) order: chunk c of tile k writes after chunks < c
-    pos = (np.cumsum(counts, axis=0) - counts) + tile_start[:-1][None, :]
-    pos = np.ascontiguousarray(pos)
+    # each tile's bin: [tile_start, tile_split) the kept records, [tile_split, next start) the
+    # flipped ones; an exclusive prefix sum in (tile, chunk) order: chunk c of a tile writes
+    # after chunks < c
+    tile_split = tile_start[:-1] + kept_n
+    first = np.concatenate([tile_start[:-1], tile_split]) if split else tile_start[:-1]
+    pos = np.ascontiguousarray((np.cumsum(counts, axis=0) - counts) + first[None, :])
     n_entries = int(tile_start[-1])
     bins = alloc(n_entries, np.int32)
     bxy = alloc((n_entries, 6), np.int32)  # the records copied into their bins: read in sequence
     bpl = alloc((n_entries, 3), np.float64)
     if fused:
-        R.bin_fill_faces_kernel(geometry.rec_face, geometry.rec_xy, geometry.rec_plane, geometry.faces.shape[0],
-                                geometry.chunk_kept, geometry.piece_off, w, h, tsx, tsy, ntx, *lims, pos, bins, bxy,
-                                bpl)
+        R.bin_fill_faces_kernel(geometry.rec_face, geometry.rec_map, geometry.rec_xy, geometry.rec_plane,
+                                geometry.faces.shape[0], geometry.chunk_kept, geometry.piece_off, w, h, tsx, tsy, ntx,
+                                *lims, split, pos, bins, bxy, bpl)
     else:
         R.bin_fill_kernel(geometry.rec_face, geometry.rec_xy, geometry.rec_plane, order, w, h, tsx, tsy, ntx, *lims,
                           pos, bins, bxy, bpl)
     tile_order = _balanced_order(per_tile, num_threads())
-    R.raster_kernel(bxy, bpl, bins, tile_start, tile_order, w, h, tsx, tsy, ntx,
+    R.raster_kernel(bxy, bpl, bins, tile_start, tile_split, tile_order, w, h, tsx, tsy, ntx,
                     sox, soy, sfx, sfy, _MODES[mode], bool(fresh), int(id_base), depth_buf, id_buf)
 
 

@@ -231,3 +231,87 @@ def test_hierarchical_z_skips_only_triangles_that_cannot_pass(samples):
     visibility_pass(g2, g2.order, offsets, depth, ids, g1.n_records)
     np.testing.assert_array_equal(ids, ref[1])
     np.testing.assert_array_equal(depth, ref[0])
+
+
+def _flipped_copies(faces, clip, w, h):
+    """``faces`` with exact copies wound the other way (the same record, so the same depth
+    at every sample, but flipped where the original is not and back): copies drawn
+    before their originals (they win the ties), after them, and same-kind copies after."""
+    g = triangle_setup(clip, faces, w, h)
+    flipped = np.zeros(len(faces), bool)
+    flipped[g.rec_face[(g.rec_face >= 0) & (g.rec_map == -2)]] = True
+    other = faces[:, [0, 2, 1]]
+    return np.concatenate([other[::5], faces, other[1::7], faces[2::9]])
+
+
+@pytest.mark.parametrize("samples", [1, 4, 9])
+@pytest.mark.parametrize("w, h, largest", [(W, H, 25.0), (420, 37, 160.0)])
+def test_flipped_records_drawn_last_keep_the_draw_order_result(samples, w, h, largest):
+    """The fused pass rasterizes each tile's flipped records after its others: at equal
+    depth the earlier-drawn record still wins, whichever part it is in (exact copies of
+    opposite winding), also through the span path (wide boxes) and against an earlier
+    draw call, which keeps its samples."""
+    from cgkit.raster.visibility import binning_for, flipped_behind
+
+    clip, faces = _scene(29, w, h, largest)
+    clip[:, 3] = np.abs(clip[:, 3])  # no clipping: records follow draw order
+    faces = _flipped_copies(faces, clip, w, h)
+    offsets = sample_pattern(samples)
+    for tile in (None, 5):
+        g = triangle_setup(clip, faces, w, h, binning=binning_for(len(faces), offsets, tile))
+        flip = g.rec_map[g.rec_face >= 0] == -2
+        assert 0.3 < flip.mean() < 0.7
+        ref_depth, ref_ids = _reference_zbuffer(g, offsets, w, h)
+        won = np.unique(ref_ids[ref_ids >= 0])
+        copies_won = g.rec_face[won] < faces.shape[0] // 6  # copies drawn before their originals
+        assert copies_won.sum() > 10
+        assert not flipped_behind(g)  # random windings: the default does not split this scene
+        for flipped_last in (True, False, None):
+            depth = np.empty((h, w, samples), np.float32)
+            ids = np.empty((h, w, samples), np.int32)
+            visibility_pass(g, g.order, offsets, depth, ids, 0, tile_size=tile, fresh=True, flipped_last=flipped_last)
+            np.testing.assert_array_equal(ids, ref_ids, err_msg=f"{tile} {flipped_last}")
+            np.testing.assert_array_equal(depth, ref_depth, err_msg=f"{tile} {flipped_last}")
+    # a second draw call of the same triangles wound the other way ties every sample of the
+    # first: the first keeps them all
+    g1 = triangle_setup(clip, faces, w, h, binning=binning_for(len(faces), offsets))
+    g2 = triangle_setup(clip, faces[:, [0, 2, 1]], w, h, binning=binning_for(len(faces), offsets))
+    depth = np.empty((h, w, samples), np.float32)
+    ids = np.empty((h, w, samples), np.int32)
+    visibility_pass(g1, g1.order, offsets, depth, ids, 0, fresh=True, flipped_last=True)
+    first = ids.copy(), depth.copy()
+    visibility_pass(g2, g2.order, offsets, depth, ids, g1.n_records, flipped_last=True)
+    np.testing.assert_array_equal(ids, first[0])
+    np.testing.assert_array_equal(depth, first[1])
+
+
+def test_a_closed_mesh_draws_its_back_faces_last_with_the_same_result():
+    """A sphere seen from outside: its flipped records (back faces) lie behind the others
+    (:func:`flipped_behind`), so the fused pass draws them last; the framebuffer is the
+    one of drawing in order. A sphere seen from inside has no back faces to split off,
+    and a draw call with clipped faces is never split."""
+    from cgkit.mesh import icosphere
+    from cgkit.raster.visibility import binning_for, flipped_behind
+    from cgkit.transform import Camera
+
+    m = icosphere(level=3)
+    v, f = np.asarray(m.vertices), np.asarray(m.faces)
+    offsets = sample_pattern(4)
+    w, h = 90, 70
+    for eye, near, behind in (((0.3, 0.4, 3.0), 0.5, True), ((0.0, 0.1, 0.2), 0.05, False)):
+        cam = Camera(eye=eye, target=(0.0, 0.0, 0.0), near=near, far=10.0)
+        clip = np.c_[v, np.ones(len(v))] @ cam.model_view_projection().T
+        g = triangle_setup(clip, f, w, h, binning=binning_for(len(f), offsets))
+        assert flipped_behind(g) == behind
+        ref = _reference_zbuffer(g, offsets, w, h)
+        assert (ref[1] >= 0).mean() > 0.2
+        for flipped_last in (True, False, None):
+            depth = np.empty((h, w, 4), np.float32)
+            ids = np.empty((h, w, 4), np.int32)
+            visibility_pass(g, g.order, offsets, depth, ids, 0, fresh=True, flipped_last=flipped_last)
+            np.testing.assert_array_equal(ids, ref[1])
+            np.testing.assert_array_equal(depth, ref[0])
+    clip, faces = _scene(31)  # some faces clipped at the near plane
+    g = triangle_setup(clip, faces, W, H, binning=binning_for(len(faces), offsets))
+    assert g.piece_off[-1] > 0 and not flipped_behind(g)
+    assert not g.bin_counts[:, g.bin_counts.shape[1] // 2:].any()  # nothing counted apart
