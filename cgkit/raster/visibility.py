@@ -13,7 +13,10 @@ sample and MSAA shades once per pixel per triangle.
 Binning: every set-up triangle is listed in the bins of the screen tiles its
 sample bounding box touches (count pass, prefix sum, fill pass: exact sizes,
 draw order kept). Tiles are then rasterized in parallel, each into a
-tile-local depth and id buffer.
+tile-local depth and id buffer. For a closed mesh seen from outside
+(:func:`flipped_behind`) each bin lists the back faces after the front faces,
+so that the hierarchical z skips the hidden ones; equal depths are still
+resolved by draw order, so the framebuffer is the same.
 """
 
 from __future__ import annotations
@@ -26,7 +29,7 @@ from . import _raster_kernels as R
 from ._setup_kernels import SUBPIXEL
 from .setup import sample_arrays
 
-__all__ = ["tile_size_for", "tile_shape", "visibility_pass", "painter_order", "coverage_counts"]
+__all__ = ["tile_size_for", "tile_shape", "visibility_pass", "painter_order", "coverage_counts", "flipped_behind"]
 
 _MODES = {"zbuffer": 0, "painter": 1, "count": 2}
 
