@@ -85,7 +85,7 @@ def bin_fill_faces_kernel(rec_face, rec_map, rec_xy, rec_plane, nf, kept, piece_
             code = rec_face[s]
             if code >= 0:
                 _fill_tiles(rec_xy, rec_plane, np.int64(s), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax,
-                            pos, bins, bxy, bpl, c, nt if rec_map[s] == -2 else 0)
+                            pos, bins, bxy, bpl, c, nt if nt > 0 and rec_map[s] == -2 else 0)
             elif code <= -2:
                 i = -2 - code
                 for t in range(nf + piece_off[i], nf + piece_off[i + 1]):
