@@ -120,10 +120,10 @@ XOFF = np.arange(SPAN_MIN + 4, dtype=np.float64)
 #: possible depth over its box is no nearer than every block it touches cannot pass the
 #: depth test anywhere and is skipped. Narrower blocks keep tighter bounds and skip more
 #: of a soup's hidden triangles, at the price of more blocks to refresh. Visibility pass
-#: alone, one process, blocks 16 -> 4 px: soup of 1M 1 spp at 512^2 47.1 -> 43.3 ms,
-#: 1080p 101.5 -> 95.9 ms, 4096^2 700 -> 606 ms, spheres of 1M and 4M unchanged; with 4
-#: samples 4 px gains at 512^2 and 1080p (144 -> 136, 337 -> 319 ms) but loses at 4096^2
-#: (2.94 -> 3.14 s), where 8 px holds even (2.90 / 2.88 s) and still gains at 1080p (327 ms).
+#: alone, one process, the soup of 1M against 16 px blocks (min of 5 to 11, measured
+#: again on the final kernel): 1 spp 512^2 46.9 -> 44.8 ms, 1080p 109.4 -> 105.3 ms,
+#: 4096^2 619 / 619 ms; 4x (8 px) 1080p 378 -> 358 ms; spheres unchanged. 4 px with 4
+#: samples lost at 4096^2 (2.94 -> 3.14 s), where 8 px holds even (2.90 / 2.88 s).
 HIZ_SHIFT = 2
 HIZ_SHIFT_MULTI = 3
 
@@ -469,8 +469,7 @@ def raster_kernel(bxy, bpl, bins, tile_start, tile_split, tile_order, width, hei
     A triangle whose depth plane, over its box's sample positions and less a
     bound on the rounding, is no nearer than that of every block it touches is
     skipped: none of its samples could pass the strict test. Soup of 1M at
-    4096^2: pass 1360 -> 810 ms (16 px blocks), 700 -> 606 ms (4 px); spheres
-    unchanged.
+    4096^2: pass 1360 -> 810 ms (16 px blocks); spheres unchanged.
     """
     ns = sox.shape[0]
     ntiles = tile_order.shape[0]
