@@ -519,6 +519,19 @@ def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, sr, sg, sb, ok, dd, 
         _specular_pass(params, ie, n, dd, lit, sp, bs, sr, sg, sb)
 
 
+@jit(inline="always")
+def _fragment_scratch(n):
+    """The per-fragment scratch of the band passes for ``n`` fragments: the gathered
+    records (``rm, rv, rc, rok``: :func:`_gather_records`), the fast-path flags and
+    colors (``ok, sr, sg, sb``), the interpolated normals and positions and the
+    lighting terms (:func:`_light_span`). Inlined: the caller's loops see arrays of
+    their own allocations, which the compiler knows do not alias. Zeroed where a
+    kind leaves values unwritten (they stay finite)."""
+    return (np.empty(n, np.int64), np.empty((n, 3), np.int64), np.zeros((n, _CACHE)), np.empty(n, np.bool_),
+            np.zeros(n, np.bool_), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
+            np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))
+
+
 @jit
 def _shade_band(id_buf, y0, y1, lo, hi, cx, cy, rec_face, rec_map, rec_xy, faces, vscr, side_clip, side_map, hw,
                 hh, kind, params, ie, normals, positions, clear, out):
@@ -547,25 +560,8 @@ def _shade_band(id_buf, y0, y1, lo, hi, cx, cy, rec_face, rec_map, rec_xy, faces
     fpx = np.empty(w)
     fpy = np.empty(w)
     rt = np.empty(w, np.int64)
-    rm = np.empty(w, np.int64)
-    rv = np.empty((w, 3), np.int64)
-    rc = np.zeros((w, _CACHE))  # (zeros: the columns a kind does not load stay finite)
-    rok = np.empty(w, np.bool_)
     fl = np.empty(w, np.int8)
-    ok = np.zeros(w, np.bool_)
-    sr = np.zeros(w)
-    sg = np.zeros(w)
-    sb = np.zeros(w)
-    anx = np.zeros(w)
-    any_ = np.zeros(w)
-    anz = np.zeros(w)
-    apx = np.zeros(w)
-    apy = np.zeros(w)
-    apz = np.zeros(w)
-    dd = np.zeros(w)
-    lit = np.zeros(w)
-    sp = np.zeros(w)
-    bs = np.zeros(w)
+    rm, rv, rc, rok, ok, sr, sg, sb, anx, any_, anz, apx, apy, apz, dd, lit, sp, bs = _fragment_scratch(w)
     for y in range(y0, y1):
         ids = id_buf[y, :, 0]
         py = y + cy
@@ -716,24 +712,7 @@ def _msaa_band(y0, y1, id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, 
     fpx = np.empty(nfm)
     fpy = np.empty(nfm)
     fj = np.arange(nfm).astype(np.uint64)  # fragment q's record is cached in rc[q]
-    rm = np.empty(nfm, np.int64)
-    rv = np.empty((nfm, 3), np.int64)
-    rc = np.zeros((nfm, _CACHE))  # (zeros: the columns a kind does not load stay finite)
-    rok = np.empty(nfm, np.bool_)
-    ok = np.zeros(nfm, np.bool_)
-    sr = np.zeros(nfm)
-    sg = np.zeros(nfm)
-    sb = np.zeros(nfm)
-    anx = np.zeros(nfm)
-    any_ = np.zeros(nfm)
-    anz = np.zeros(nfm)
-    apx = np.zeros(nfm)
-    apy = np.zeros(nfm)
-    apz = np.zeros(nfm)
-    dd = np.zeros(nfm)
-    lit = np.zeros(nfm)
-    sp = np.zeros(nfm)
-    bs = np.zeros(nfm)
+    rm, rv, rc, rok, ok, sr, sg, sb, anx, any_, anz, apx, apy, apz, dd, lit, sp, bs = _fragment_scratch(nfm)
     for y in range(y0, y1):
         if want_depth:
             for x in range(w):

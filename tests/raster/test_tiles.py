@@ -233,15 +233,14 @@ def test_hierarchical_z_skips_only_triangles_that_cannot_pass(samples):
     np.testing.assert_array_equal(depth, ref[0])
 
 
-def _flipped_copies(faces, clip, w, h):
+def _flipped_copies(faces):
     """``faces`` with exact copies wound the other way (the same record, so the same depth
     at every sample, but flipped where the original is not and back): copies drawn
-    before their originals (they win the ties), after them, and same-kind copies after."""
-    g = triangle_setup(clip, faces, w, h)
-    flipped = np.zeros(len(faces), bool)
-    flipped[g.rec_face[(g.rec_face >= 0) & (g.rec_map == -2)]] = True
+    before their originals (they win the ties), after them, and same-kind copies after.
+    Also returns how many copies come first."""
     other = faces[:, [0, 2, 1]]
-    return np.concatenate([other[::5], faces, other[1::7], faces[2::9]])
+    early = other[::5]
+    return np.concatenate([early, faces, other[1::7], faces[2::9]]), len(early)
 
 
 @pytest.mark.parametrize("samples", [1, 4, 9])
@@ -255,7 +254,7 @@ def test_flipped_records_drawn_last_keep_the_draw_order_result(samples, w, h, la
 
     clip, faces = _scene(29, w, h, largest)
     clip[:, 3] = np.abs(clip[:, 3])  # no clipping: records follow draw order
-    faces = _flipped_copies(faces, clip, w, h)
+    faces, n_early = _flipped_copies(faces)
     offsets = sample_pattern(samples)
     for tile in (None, 5):
         g = triangle_setup(clip, faces, w, h, binning=binning_for(len(faces), offsets, tile))
@@ -263,7 +262,7 @@ def test_flipped_records_drawn_last_keep_the_draw_order_result(samples, w, h, la
         assert 0.3 < flip.mean() < 0.7
         ref_depth, ref_ids = _reference_zbuffer(g, offsets, w, h)
         won = np.unique(ref_ids[ref_ids >= 0])
-        copies_won = g.rec_face[won] < faces.shape[0] // 6  # copies drawn before their originals
+        copies_won = g.rec_face[won] < n_early  # copies drawn before their originals
         assert copies_won.sum() > 10
         assert not flipped_behind(g)  # random windings: the default does not split this scene
         for flipped_last in (True, False, None):
