@@ -245,49 +245,87 @@ def _row_runs(ids, n, rs, rt):
 
 
 @jit(inline="always")
-def _gather_records(rt, nr, lo, hi, kind, rec_face, rec_map, faces, vscr, normals, positions, rm, rv, rc, rok):
-    """Fill ``rc[j]`` (the layout of :func:`_load_record`'s cache) for every run ``j`` whose
-    record lies in ``[lo, hi)``, level by level (record, face, vertices) so that the
-    loads of different runs are independent and their cache misses overlap; ``rok[j]``
-    as :func:`_load_record`'s result (False outside ``[lo, hi)``), ``rm[j]`` the map."""
-    for j in range(nr):
+def _gather_records(rt, lst, n, slot, lo, hi, kind, rec_face, rec_map, faces, vscr, normals, positions, rm, rv, rc,
+                    rok):
+    """For ``k < n``, run ``j = lst[k]``: fill ``rc[slot[j]]`` (the layout of
+    :func:`_load_record`'s cache) with record ``rt[j]``, level by level (record, face,
+    vertices) so that the loads of different runs are independent and their cache
+    misses overlap; ``rok[slot[j]]`` as :func:`_load_record`'s result (False outside
+    ``[lo, hi)``), ``rm[slot[j]]`` the map; ``rv`` (n, 3) is scratch."""
+    for k in range(n):
+        j = lst[k]
+        d = slot[j]
         t = rt[j]
         inr = (t >= lo) & (t < hi)
         r = t - lo if inr else 0
         f = rec_face[r]
         m = rec_map[r]
-        rm[j] = m
-        rok[j] = inr & (m < 0) & (f >= 0)
-        rv[j, 0] = f if f >= 0 else 0
-    for j in range(nr):
-        f = rv[j, 0]
-        rv[j, 0] = faces[f, 0]
-        rv[j, 1] = faces[f, 1]
-        rv[j, 2] = faces[f, 2]
-    for j in range(nr):
-        a = rv[j, 0]
-        b = rv[j, 1]
-        c = rv[j, 2]
+        rm[d] = m
+        rok[d] = inr & (m < 0) & (f >= 0)
+        rv[k, 0] = f if f >= 0 else 0
+    for k in range(n):
+        f = rv[k, 0]
+        rv[k, 0] = faces[f, 0]
+        rv[k, 1] = faces[f, 1]
+        rv[k, 2] = faces[f, 2]
+    for k in range(n):
+        d = slot[lst[k]]
+        a = rv[k, 0]
+        b = rv[k, 1]
+        c = rv[k, 2]
         # the record's screen vertices: the face's, the last two swapped for map -2
-        s1 = b if rm[j] == -1 else c
-        s2 = c if rm[j] == -1 else b
+        s1 = b if rm[d] == -1 else c
+        s2 = c if rm[d] == -1 else b
         for q in range(4):
-            rc[j, q] = vscr[a, q]
-            rc[j, 4 + q] = vscr[s1, q]
-            rc[j, 8 + q] = vscr[s2, q]
-        x0, y0, x1, y1, x2, y2 = rc[j, 0], rc[j, 1], rc[j, 4], rc[j, 5], rc[j, 8], rc[j, 9]
+            rc[d, q] = vscr[a, q]
+            rc[d, 4 + q] = vscr[s1, q]
+            rc[d, 8 + q] = vscr[s2, q]
+        x0, y0, x1, y1, x2, y2 = rc[d, 0], rc[d, 1], rc[d, 4], rc[d, 5], rc[d, 8], rc[d, 9]
         area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
-        rok[j] = rok[j] & (area != 0.0)
-        rc[j, 12] = 1.0 / area if area != 0.0 else 0.0
+        rok[d] = rok[d] & (area != 0.0)
+        rc[d, 12] = 1.0 / area if area != 0.0 else 0.0
         if kind != DEPTH:  # the attributes in the face's vertex order (the barycentrics are mapped back)
             for q in range(3):
-                rc[j, 13 + q] = normals[a, q]
-                rc[j, 16 + q] = normals[b, q]
-                rc[j, 19 + q] = normals[c, q]
+                rc[d, 13 + q] = normals[a, q]
+                rc[d, 16 + q] = normals[b, q]
+                rc[d, 19 + q] = normals[c, q]
                 if kind == HEADLIGHT:
-                    rc[j, 22 + q] = positions[a, q]
-                    rc[j, 25 + q] = positions[b, q]
-                    rc[j, 28 + q] = positions[c, q]
+                    rc[d, 22 + q] = positions[a, q]
+                    rc[d, 25 + q] = positions[b, q]
+                    rc[d, 28 + q] = positions[c, q]
+
+
+@jit(inline="always")
+def _cache_slots(rt, nr, lo, hi, y, tag, stamp, ns, slot, miss):
+    """Slots of the band's record cache for the ``nr`` runs of row ``y``: ``slot[j]``
+    for run ``j``; returns how many runs must be gathered, listed in ``miss``.
+
+    The cache is direct-mapped, ``ns`` slots (a power of two) tagged with the
+    record (``tag``) and the last row that used it (``stamp``); a run whose slot
+    another record of the same row already holds takes the private slot
+    ``ns + j``. A record mostly covers a few consecutive rows: its vertices and
+    attributes are gathered once for them, not once per row. Runs outside
+    ``[lo, hi)`` get a private slot and no gather (nothing reads them)."""
+    nm = 0
+    for j in range(nr):
+        t = rt[j]
+        if t < lo or t >= hi:
+            slot[j] = np.uint64(ns + j)
+            continue
+        s = t & (ns - 1)
+        if tag[s] == t:
+            stamp[s] = y
+            slot[j] = np.uint64(s)
+            continue
+        if stamp[s] == y:  # held by another record of this row
+            slot[j] = np.uint64(ns + j)
+        else:
+            tag[s] = t
+            stamp[s] = y
+            slot[j] = np.uint64(s)
+        miss[nm] = j
+        nm += 1
+    return nm
 
 
 @jit(inline="always")
@@ -520,14 +558,28 @@ def _span_colors(kind, params, ie, m, cache, xs, n, py, cx, sr, sg, sb, ok, dd, 
 
 
 @jit(inline="always")
-def _fragment_scratch(n):
+def _record_cache(w, n):
+    """A band's record cache (:func:`_cache_slots`) for rows ``w`` pixels wide and up to
+    ``n`` runs a row: ``(ncs, tag, stamp, slot, miss)``, ``ncs`` the cached slots (a
+    power of two, at least ``w``), to be followed by ``n`` private ones in the
+    record arrays."""
+    ncs = 64
+    while ncs < w:
+        ncs *= 2
+    return (ncs, np.full(ncs, -1, np.int64), np.full(ncs, -1, np.int64), np.empty(n, np.uint64),
+            np.empty(n, np.uint64))
+
+
+@jit(inline="always")
+def _fragment_scratch(n, nslots):
     """The per-fragment scratch of the band passes for ``n`` fragments: the gathered
-    records (``rm, rv, rc, rok``: :func:`_gather_records`), the fast-path flags and
-    colors (``ok, sr, sg, sb``), the interpolated normals and positions and the
+    records (``rm, rc, rok`` of ``nslots`` records, ``rv``: :func:`_gather_records`),
+    the fast-path flags and colors (``ok, sr, sg, sb``), the interpolated normals and positions and the
     lighting terms (:func:`_light_span`). Inlined: the caller's loops see arrays of
     their own allocations, which the compiler knows do not alias. Zeroed where a
     kind leaves values unwritten (they stay finite)."""
-    return (np.empty(n, np.int64), np.empty((n, 3), np.int64), np.zeros((n, _CACHE)), np.empty(n, np.bool_),
+    return (np.empty(nslots, np.int64), np.empty((n, 3), np.int64), np.zeros((nslots, _CACHE)),
+            np.empty(nslots, np.bool_),
             np.zeros(n, np.bool_), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
             np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))
 
@@ -538,16 +590,20 @@ def _shade_band(id_buf, y0, y1, lo, hi, cx, cy, rec_face, rec_map, rec_xy, faces
     """One sample per pixel: shade rows ``y0 .. y1 - 1`` into ``out[y, x, 0]``; ``clear``
     where nothing is drawn (id -1), pixels of other draw calls untouched.
 
-    Per row: the runs of one record (:func:`_row_runs`); their records gathered
-    (:func:`_gather_records`); the pixels interpolated, those of runs from
-    ``LONG_RUN`` pixels run by run (:func:`_interp_run`), the others in one
-    branch-free pass (:func:`_interp_frags`); then the lighting over the row's drawn
-    span at once (:func:`_light_span`), whatever the runs' lengths. Fragments the
-    fast evaluation rejects take the general one (:func:`_full_color`).
+    Per row: the runs of one record (:func:`_row_runs`); the records not in the
+    band's cache gathered into it (:func:`_cache_slots`, :func:`_gather_records`);
+    the pixels interpolated, those of runs from ``LONG_RUN`` pixels run by run
+    (:func:`_interp_run`), the others in one branch-free pass (:func:`_interp_frags`);
+    then the lighting over the row's drawn span at once (:func:`_light_span`),
+    whatever the runs' lengths. Fragments the fast evaluation rejects take the
+    general one (:func:`_full_color`).
 
     Replayed in one process against shading run by run (a record loaded when its run
     starts, short runs lit pixel by pixel), bit-identical output, 4096^2, min of 5:
-    sphere 1M 166 -> 123 ms, soup 1M 375 -> 296 ms, sphere 10k 81 / 82 ms."""
+    sphere 1M 166 -> 123 ms, soup 1M 375 -> 296 ms, sphere 10k 81 / 82 ms. The record
+    cache, against gathering every run's record, bit-identical, min of 6 to 10: 4096^2
+    sphere 1M 132.9 -> 122.4 ms, soup 1M 334.5 -> 250.9 ms; 1080p soup 1M 52.4 -> 35.4
+    ms, sphere 1M 15.6 / 15.8 ms (its records rarely span two rows)."""
     w = id_buf.shape[1]
     # scratch allocated here, so that the compiler knows the loops' arrays do not alias
     bary = np.empty((1, 3))
@@ -561,14 +617,16 @@ def _shade_band(id_buf, y0, y1, lo, hi, cx, cy, rec_face, rec_map, rec_xy, faces
     fpy = np.empty(w)
     rt = np.empty(w, np.int64)
     fl = np.empty(w, np.int8)
-    rm, rv, rc, rok, ok, sr, sg, sb, anx, any_, anz, apx, apy, apz, dd, lit, sp, bs = _fragment_scratch(w)
+    ncs, tag, stamp, sl, miss = _record_cache(w, w)
+    rm, rv, rc, rok, ok, sr, sg, sb, anx, any_, anz, apx, apy, apz, dd, lit, sp, bs = _fragment_scratch(w, ncs + w)
     for y in range(y0, y1):
         ids = id_buf[y, :, 0]
         py = y + cy
         nr = _row_runs(ids, w, rs, rt)
         if hi > lo:
-            _gather_records(rt, nr, lo, hi, kind, rec_face, rec_map, faces, vscr, normals, positions, rm, rv, rc,
-                            rok)
+            nm = _cache_slots(rt, nr, lo, hi, y, tag, stamp, ncs, sl, miss)
+            _gather_records(rt, miss, nm, sl, lo, hi, kind, rec_face, rec_map, faces, vscr, normals, positions, rm,
+                            rv, rc, rok)
         # the row's span from its first to its last pixel of this draw call; runs of at
         # least LONG_RUN pixels interpolated run by run, the others' pixels listed
         first = w
@@ -585,11 +643,12 @@ def _shade_band(id_buf, y0, y1, lo, hi, cx, cy, rec_face, rec_map, rec_xy, faces
             if inr:
                 first = min(first, i)
                 last = i1
-                if rok[j] and i1 - i >= LONG_RUN:
-                    _interp_run(kind, rc, rm, j, i, i1 - i, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
+                s = sl[j]
+                if rok[s] and i1 - i >= LONG_RUN:
+                    _interp_run(kind, rc, rm, s, i, i1 - i, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
                 else:
                     for k in range(i, i1):
-                        fj[nq] = np.uint64(j)
+                        fj[nq] = s
                         fo[nq] = np.uint64(k)
                         fpx[nq] = k + cx
                         fpy[nq] = py
@@ -695,7 +754,9 @@ def _msaa_band(y0, y1, id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, 
     other (pixel, record) becomes a fragment at the centroid of the record's samples
     (a pixel of a shorter run: weight 1, at the centroid of all samples), and the
     row's fragments are shaded together as in the one-sample pass: records gathered
-    (:func:`_gather_records`), interpolated (:func:`_interp_frags`), lit
+    into the band's cache (:func:`_cache_slots`, :func:`_gather_records`; against a
+    gather per fragment, 4x, min of 4: 4096^2 soup 1M 653.9 -> 516.5 ms, sphere 1M
+    326.4 -> 276.8 ms; 1080p soup 1M 109.7 -> 78.1 ms), interpolated (:func:`_interp_frags`), lit
     (:func:`_light_span`)."""
     h, w, ns = id_buf.shape
     nfm = w * ns  # at most one fragment per sample
@@ -711,8 +772,10 @@ def _msaa_band(y0, y1, id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, 
     fw = np.empty(nfm)
     fpx = np.empty(nfm)
     fpy = np.empty(nfm)
-    fj = np.arange(nfm).astype(np.uint64)  # fragment q's record is cached in rc[q]
-    rm, rv, rc, rok, ok, sr, sg, sb, anx, any_, anz, apx, apy, apz, dd, lit, sp, bs = _fragment_scratch(nfm)
+    fj = np.arange(nfm).astype(np.uint64)
+    # fragment q's record is cached in rc[sl[q]] (:func:`_cache_slots`, a fragment per run)
+    ncs, tag, stamp, sl, miss = _record_cache(w, nfm)
+    rm, rv, rc, rok, ok, sr, sg, sb, anx, any_, anz, apx, apy, apz, dd, lit, sp, bs = _fragment_scratch(nfm, ncs + nfm)
     for y in range(y0, y1):
         if want_depth:
             for x in range(w):
@@ -785,8 +848,10 @@ def _msaa_band(y0, y1, id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, 
             x += 1
         if nq == 0:
             continue
-        _gather_records(ft, nq, lo, hi, kind, rec_face, rec_map, faces, vscr, normals, positions, rm, rv, rc, rok)
-        _interp_frags(kind, rc, rm, rok, fj, fj, fpx, fpy, nq, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
+        nm = _cache_slots(ft, nq, lo, hi, y, tag, stamp, ncs, sl, miss)
+        _gather_records(ft, miss, nm, sl, lo, hi, kind, rec_face, rec_map, faces, vscr, normals, positions, rm, rv,
+                        rc, rok)
+        _interp_frags(kind, rc, rm, rok, sl, fj, fpx, fpy, nq, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
         if kind != DEPTH:
             _light_span(kind, params, ie, nq, sr, sg, sb, anx, any_, anz, apx, apy, apz, dd, lit, sp, bs)
         for q in range(nq):
