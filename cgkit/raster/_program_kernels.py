@@ -129,6 +129,14 @@ def program_fragments_kernel(kind, params, normals, positions, faces, face, bary
 # [13:22] the face's three normals, [22:31] its three positions.
 _CACHE = 31
 
+# The band passes' record rows (:func:`_gather_records`) add, from [_AFFINE], the
+# perspective numerators as affine functions of the offset (dx, dy) from the record's
+# vertex 0: ``sum_i w_i l_i`` (their sum ``qs``), then ``sum_i w_i l_i n_i`` for the
+# normal's three and the position's three components, each as (value at vertex 0,
+# d/dx, d/dy).
+_AFFINE = _CACHE
+_ROW = _AFFINE + 21
+
 
 @jit(inline="always")
 def _load_record(t, kind, rec_face, rec_map, faces, vscr, normals, positions, cache):
@@ -293,6 +301,45 @@ def _gather_records(rt, lst, n, slot, lo, hi, kind, rec_face, rec_map, faces, vs
                     rc[d, 22 + q] = positions[a, q]
                     rc[d, 25 + q] = positions[b, q]
                     rc[d, 28 + q] = positions[c, q]
+            _affine_numerators(rc, d, rm[d] == -1)
+
+
+@jit(inline="always")
+def _affine_numerators(rc, d, unswapped):
+    """Fill ``rc[d, _AFFINE:_ROW]`` from the record row's vertices, 1/area and
+    attributes (see ``_AFFINE``): with ``l_i`` the screen barycentrics (gradients
+    ``g_i``, ``l = (1, 0, 0)`` at vertex 0) and ``w_i`` the vertices' 1/w, a numerator
+    ``sum_i w_i l_i A_i`` is ``w_0 A_0 + dx sum_i w_i g_ix A_i + dy sum_i w_i g_iy A_i``.
+    The attributes are in the face's order; ``unswapped``: the record's vertices 1
+    and 2 are the face's (map -1), else swapped."""
+    ia = rc[d, 12]
+    x0, y0, w0 = rc[d, 0], rc[d, 1], rc[d, 3]
+    x1, y1, w1 = rc[d, 4], rc[d, 5], rc[d, 7]
+    x2, y2, w2 = rc[d, 8], rc[d, 9], rc[d, 11]
+    g0x = (y1 - y2) * ia
+    g0y = (x2 - x1) * ia
+    g1x = (y2 - y0) * ia
+    g1y = (x0 - x2) * ia
+    u0x = w0 * g0x
+    u0y = w0 * g0y
+    u1x = w1 * g1x
+    u1y = w1 * g1y
+    u2x = -w2 * (g0x + g1x)
+    u2y = -w2 * (g0y + g1y)
+    rc[d, _AFFINE] = w0
+    rc[d, _AFFINE + 1] = u0x + u1x + u2x
+    rc[d, _AFFINE + 2] = u0y + u1y + u2y
+    for k in range(6):
+        o = 13 + k if k < 3 else 19 + k  # normal components, then position components
+        a0 = rc[d, o]
+        fb = rc[d, o + 3]
+        fc = rc[d, o + 6]
+        a1 = fb if unswapped else fc  # the record's vertices 1 and 2
+        a2 = fc if unswapped else fb
+        e = _AFFINE + 3 + 3 * k
+        rc[d, e] = w0 * a0
+        rc[d, e + 1] = u0x * a0 + u1x * a1 + u2x * a2
+        rc[d, e + 2] = u0y * a0 + u1y * a1 + u2y * a2
 
 
 @jit(inline="always")
@@ -329,47 +376,50 @@ def _cache_slots(rt, nr, lo, hi, y, tag, stamp, ns, slot, miss):
 
 
 @jit(inline="always")
-def _interp_frags(kind, rc, rm, rok, fj, fo, fpx, fpy, nq, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz):
+def _interp_frags(kind, rc, rok, fj, fo, fpx, fpy, nq, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz):
     """Fragments ``q < nq``, each at ``(fpx[q], fpy[q])`` of the record cached in
     ``rc[fj[q]]``, into slot ``fo[q]`` (uint64 indices): ``ok`` (the record takes the
-    fast path and so does the fragment), and the depth into (sr, sg, sb) (DEPTH) or
-    the interpolated normal (and position, HEADLIGHT), with :func:`_cached_color`'s
-    expressions (bit-identical). One loop without branches, for the fragments of
-    short runs and of pixels with several records."""
+    fast path and so does the fragment), and the depth into (sr, sg, sb) (DEPTH, with
+    :func:`_cached_color`'s expressions: bit-identical) or the interpolated normal (and
+    position, HEADLIGHT) from the record's affine numerators (``_AFFINE``: the same
+    values as :func:`_cached_color`'s up to float64 rounding). One loop without
+    branches, for the fragments of short runs and of pixels with several records.
+
+    Against :func:`_cached_color`'s expressions, replayed in one process, min of 6 to
+    10 (1 spp, the pass alone): 4096^2 sphere 1M 134.1 -> 114.5 ms, soup 1M 259.5 ->
+    222.5 ms; 1080p sphere 1M 16.8 / 17.2 ms; 4x 4096^2 soup 1M 537.2 -> 525.4 ms.
+    The float32 colors of those scenes were identical."""
     for q in range(nq):
         j = fj[q]
         o = fo[q]
-        x0, y0, d0, w0 = rc[j, 0], rc[j, 1], rc[j, 2], rc[j, 3]
-        x1, y1, d1, w1 = rc[j, 4], rc[j, 5], rc[j, 6], rc[j, 7]
-        x2, y2, d2, w2 = rc[j, 8], rc[j, 9], rc[j, 10], rc[j, 11]
-        l0, l1, l2, q0, q1, q2, qs = _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, rc[j, 12], fpx[q], fpy[q])
-        ok[o] = rok[j] & (qs > 0.0) & (qs < np.inf)
+        x0, y0 = rc[j, 0], rc[j, 1]
         if kind == DEPTH:
+            d0, w0 = rc[j, 2], rc[j, 3]
+            x1, y1, d1, w1 = rc[j, 4], rc[j, 5], rc[j, 6], rc[j, 7]
+            x2, y2, d2, w2 = rc[j, 8], rc[j, 9], rc[j, 10], rc[j, 11]
+            l0, l1, l2, q0, q1, q2, qs = _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, rc[j, 12], fpx[q], fpy[q])
+            ok[o] = rok[j] & (qs > 0.0) & (qs < np.inf)
             depth = l0 * d0 + l1 * d1 + l2 * d2
             sr[o] = depth
             sg[o] = depth
             sb[o] = depth
             continue
+        dx = fpx[q] - x0
+        dy = fpy[q] - y0
+        qs = rc[j, _AFFINE] + rc[j, _AFFINE + 1] * dx + rc[j, _AFFINE + 2] * dy
+        ok[o] = rok[j] & (qs > 0.0) & (qs < np.inf)
         iq = 1.0 / qs
-        b0 = q0 * iq
-        s1 = q1 * iq
-        s2 = q2 * iq
-        # the face's vertices 1 and 2 from the record's s1, s2
-        wa = 1.0 if rm[j] == -1 else 0.0
-        wb = 1.0 - wa
-        b1 = wa * s1 + wb * s2
-        b2 = wa * s2 + wb * s1
-        anx[o] = b0 * rc[j, 13] + b1 * rc[j, 16] + b2 * rc[j, 19]
-        any_[o] = b0 * rc[j, 14] + b1 * rc[j, 17] + b2 * rc[j, 20]
-        anz[o] = b0 * rc[j, 15] + b1 * rc[j, 18] + b2 * rc[j, 21]
+        anx[o] = (rc[j, _AFFINE + 3] + rc[j, _AFFINE + 4] * dx + rc[j, _AFFINE + 5] * dy) * iq
+        any_[o] = (rc[j, _AFFINE + 6] + rc[j, _AFFINE + 7] * dx + rc[j, _AFFINE + 8] * dy) * iq
+        anz[o] = (rc[j, _AFFINE + 9] + rc[j, _AFFINE + 10] * dx + rc[j, _AFFINE + 11] * dy) * iq
         if kind == HEADLIGHT:
-            apx[o] = b0 * rc[j, 22] + b1 * rc[j, 25] + b2 * rc[j, 28]
-            apy[o] = b0 * rc[j, 23] + b1 * rc[j, 26] + b2 * rc[j, 29]
-            apz[o] = b0 * rc[j, 24] + b1 * rc[j, 27] + b2 * rc[j, 30]
+            apx[o] = (rc[j, _AFFINE + 12] + rc[j, _AFFINE + 13] * dx + rc[j, _AFFINE + 14] * dy) * iq
+            apy[o] = (rc[j, _AFFINE + 15] + rc[j, _AFFINE + 16] * dx + rc[j, _AFFINE + 17] * dy) * iq
+            apz[o] = (rc[j, _AFFINE + 18] + rc[j, _AFFINE + 19] * dx + rc[j, _AFFINE + 20] * dy) * iq
 
 
 @jit(inline="always")
-def _interp_run(kind, rc, rm, j, i, n, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz):
+def _interp_run(kind, rc, j, i, n, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz):
     """:func:`_interp_frags` for the ``n`` pixels from ``i`` of run ``j`` (a fast-path
     record), in a loop the compiler vectorizes."""
     if i < 0:  # (never: tells the compiler the indices below are not negative)
@@ -387,31 +437,29 @@ def _interp_run(kind, rc, rm, j, i, n, py, cx, sr, sg, sb, ok, anx, any_, anz, a
             sg[i + k] = depth
             sb[i + k] = depth
         return
-    n0x, n0y, n0z = rc[j, 13], rc[j, 14], rc[j, 15]
-    n1x, n1y, n1z = rc[j, 16], rc[j, 17], rc[j, 18]
-    n2x, n2y, n2z = rc[j, 19], rc[j, 20], rc[j, 21]
-    p0x, p0y, p0z = rc[j, 22], rc[j, 23], rc[j, 24]
-    p1x, p1y, p1z = rc[j, 25], rc[j, 26], rc[j, 27]
-    p2x, p2y, p2z = rc[j, 28], rc[j, 29], rc[j, 30]
-    wa = 1.0 if rm[j] == -1 else 0.0
-    wb = 1.0 - wa
+    # the numerators along the row: value at dx = 0, slope in dx
+    dy = py - y0
+    a = _AFFINE
+    qc, qg = rc[j, a] + rc[j, a + 2] * dy, rc[j, a + 1]
+    nxc, nxg = rc[j, a + 3] + rc[j, a + 5] * dy, rc[j, a + 4]
+    nyc, nyg = rc[j, a + 6] + rc[j, a + 8] * dy, rc[j, a + 7]
+    nzc, nzg = rc[j, a + 9] + rc[j, a + 11] * dy, rc[j, a + 10]
+    pxc, pxg = rc[j, a + 12] + rc[j, a + 14] * dy, rc[j, a + 13]
+    pyc, pyg = rc[j, a + 15] + rc[j, a + 17] * dy, rc[j, a + 16]
+    pzc, pzg = rc[j, a + 18] + rc[j, a + 20] * dy, rc[j, a + 19]
     for k in range(n):
-        _, _, _, q0, q1, q2, qs = _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, ia, i + k + cx, py)
+        dx = i + k + cx - x0
+        qs = qc + qg * dx
         ok[i + k] = (qs > 0.0) & (qs < np.inf)
         iq = 1.0 / qs
-        b0 = q0 * iq
-        s1 = q1 * iq
-        s2 = q2 * iq
-        b1 = wa * s1 + wb * s2
-        b2 = wa * s2 + wb * s1
-        anx[i + k] = b0 * n0x + b1 * n1x + b2 * n2x
-        any_[i + k] = b0 * n0y + b1 * n1y + b2 * n2y
-        anz[i + k] = b0 * n0z + b1 * n1z + b2 * n2z
+        anx[i + k] = (nxc + nxg * dx) * iq
+        any_[i + k] = (nyc + nyg * dx) * iq
+        anz[i + k] = (nzc + nzg * dx) * iq
         # (positions are interpolated for every kind, unused unless HEADLIGHT: a branch would
         # keep the loop from vectorizing)
-        apx[i + k] = b0 * p0x + b1 * p1x + b2 * p2x
-        apy[i + k] = b0 * p0y + b1 * p1y + b2 * p2y
-        apz[i + k] = b0 * p0z + b1 * p1z + b2 * p2z
+        apx[i + k] = (pxc + pxg * dx) * iq
+        apy[i + k] = (pyc + pyg * dx) * iq
+        apz[i + k] = (pzc + pzg * dx) * iq
 
 
 @jit(inline="always")
@@ -578,7 +626,7 @@ def _fragment_scratch(n, nslots):
     lighting terms (:func:`_light_span`). Inlined: the caller's loops see arrays of
     their own allocations, which the compiler knows do not alias. Zeroed where a
     kind leaves values unwritten (they stay finite)."""
-    return (np.empty(nslots, np.int64), np.empty((n, 3), np.int64), np.zeros((nslots, _CACHE)),
+    return (np.empty(nslots, np.int64), np.empty((n, 3), np.int64), np.zeros((nslots, _ROW)),
             np.empty(nslots, np.bool_),
             np.zeros(n, np.bool_), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
             np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))
@@ -645,7 +693,7 @@ def _shade_band(id_buf, y0, y1, lo, hi, cx, cy, rec_face, rec_map, rec_xy, faces
                 last = i1
                 s = sl[j]
                 if rok[s] and i1 - i >= LONG_RUN:
-                    _interp_run(kind, rc, rm, s, i, i1 - i, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
+                    _interp_run(kind, rc, s, i, i1 - i, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
                 else:
                     for k in range(i, i1):
                         fj[nq] = s
@@ -653,7 +701,7 @@ def _shade_band(id_buf, y0, y1, lo, hi, cx, cy, rec_face, rec_map, rec_xy, faces
                         fpx[nq] = k + cx
                         fpy[nq] = py
                         nq += 1
-        _interp_frags(kind, rc, rm, rok, fj, fo, fpx, fpy, nq, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
+        _interp_frags(kind, rc, rok, fj, fo, fpx, fpy, nq, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
         if first < last and kind != DEPTH:
             o = first
             _light_span(kind, params, ie, last - first, sr[o:], sg[o:], sb[o:], anx[o:], any_[o:], anz[o:], apx[o:],
@@ -851,7 +899,7 @@ def _msaa_band(y0, y1, id_buf, depth_buf, lo, hi, sfx, sfy, cxa, cya, rec_face, 
         nm = _cache_slots(ft, nq, lo, hi, y, tag, stamp, ncs, sl, miss)
         _gather_records(ft, miss, nm, sl, lo, hi, kind, rec_face, rec_map, faces, vscr, normals, positions, rm, rv,
                         rc, rok)
-        _interp_frags(kind, rc, rm, rok, sl, fj, fpx, fpy, nq, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
+        _interp_frags(kind, rc, rok, sl, fj, fpx, fpy, nq, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
         if kind != DEPTH:
             _light_span(kind, params, ie, nq, sr, sg, sb, anx, any_, anz, apx, apy, apz, dd, lit, sp, bs)
         for q in range(nq):

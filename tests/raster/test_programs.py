@@ -140,12 +140,14 @@ def test_program_with_other_channel_counts_is_rejected_clearly():
 
 @pytest.mark.parametrize("opts", [dict(samples=1), dict(samples=4), dict(samples=4, filter="tent")],
                          ids=["1spp", "msaa", "msaa-per-sample"])
-def test_program_pass_is_bit_identical_on_long_short_clipped_and_flipped_runs(opts):
+def test_program_pass_matches_the_reference_on_long_short_clipped_and_flipped_runs(opts):
     """The program passes interpolate long runs run by run, short runs and pixels with
     several records as fragment lists, clipped records through the general path, and
     map a record whose vertices were reordered back to the face's vertex order: each
-    path gives the reference colors exactly (one sample, MSAA resolved in the pass,
-    MSAA with per-sample colors)."""
+    path gives the reference colors (one sample, MSAA resolved in the pass, MSAA with
+    per-sample colors) to float32 rounding. The fast paths evaluate affine
+    numerators, the reference barycentrics (the float64 values are compared in
+    ``test_affine_numerators_equal_the_barycentric_interpolation``)."""
     from cgkit.raster._program_kernels import LONG_RUN
 
     wall = plane_grid(6.0, 4.0, nx=3, ny=2, axis="z")
@@ -165,7 +167,7 @@ def test_program_pass_is_bit_identical_on_long_short_clipped_and_flipped_runs(op
             return out
         fast = render(draws(False), width=160, height=120, **opts)
         ref = render(draws(True), width=160, height=120, **opts)
-        np.testing.assert_array_equal(fast.color, ref.color, err_msg=name)
+        np.testing.assert_allclose(fast.color, ref.color, rtol=0, atol=1e-6, err_msg=name)
     # the scene has what the test is about: long runs (the wall), short ones (the sphere),
     # clipped records (the ground) and visible reordered faces
     if opts["samples"] > 1:  # pixels with several records of one draw call
@@ -183,3 +185,76 @@ def test_program_pass_is_bit_identical_on_long_short_clipped_and_flipped_runs(op
     assert (runs[1] >= LONG_RUN).sum() > 50 and (runs[2] < LONG_RUN).sum() > 1000
     assert (fast.draw_id == 0).sum() > 2000
     assert np.isin(fast.triangle_id[fast.draw_id == 2], np.arange(0, len(SF), 2)).sum() > 500
+
+
+@pytest.mark.parametrize("w_ratio", [1.0, 1e2, 1e4])
+def test_affine_numerators_equal_the_barycentric_interpolation(w_ratio):
+    """The band passes' affine numerators (``_gather_records``, ``_interp_frags``,
+    ``_interp_run``) give the perspective-correct normal and position of
+    ``b = (l / w) / sum(l / w)`` (``l`` the screen barycentrics) to 1e-10 relative, in
+    float64, on records whose vertices' 1/w differ by up to ``w_ratio`` (a plane seen
+    at a grazing angle) and on records whose vertices 1 and 2 are the face's swapped
+    (map -2)."""
+    from cgkit.raster import _program_kernels as PK
+
+    rng = np.random.default_rng(11)
+    nrec = 64
+    pos = rng.uniform(-1.0, 1.0, (3 * nrec, 3))
+    nrm = rng.normal(size=(3 * nrec, 3))
+    vscr = np.empty((3 * nrec, 4))
+    vscr[:, :2] = rng.uniform(0.0, 4096.0, (3 * nrec, 2))
+    vscr[:, 2] = rng.uniform(0.0, 1.0, 3 * nrec)
+    vscr[:, 3] = np.exp(rng.uniform(-np.log(w_ratio), 0.0, 3 * nrec)) if w_ratio > 1 else 0.5
+    faces = np.arange(3 * nrec, dtype=np.int64).reshape(nrec, 3)
+    rec_face = np.arange(nrec, dtype=np.int32)
+    rec_map = np.where(np.arange(nrec) % 2 == 0, -1, -2).astype(np.int32)
+    runs = np.arange(nrec, dtype=np.int64)
+    lst = np.arange(nrec, dtype=np.uint64)
+    rm = np.empty(nrec, np.int64)
+    rv = np.empty((nrec, 3), np.int64)
+    rc = np.zeros((nrec, PK._ROW))
+    rok = np.empty(nrec, np.bool_)
+    PK._gather_records(runs, lst, nrec, lst, 0, nrec, PK.HEADLIGHT, rec_face, rec_map, faces, vscr, nrm, pos, rm,
+                       rv, rc, rok)
+    assert rok.all()
+    # points inside each record (random barycentrics of its screen triangle)
+    nper = 50
+    lam = rng.dirichlet(np.ones(3), (nrec, nper))
+    rec_v = np.stack([faces[:, 0], np.where(rec_map == -1, faces[:, 1], faces[:, 2]),
+                      np.where(rec_map == -1, faces[:, 2], faces[:, 1])], axis=1)  # the record's vertex order
+    pts = np.einsum("rpk,rkc->rpc", lam, vscr[rec_v, :2])
+    q = lam * vscr[rec_v, 3][:, None, :]
+    b = q / q.sum(axis=2, keepdims=True)
+    want_n = np.einsum("rpk,rkc->rpc", b, nrm[rec_v])
+    want_p = np.einsum("rpk,rkc->rpc", b, pos[rec_v])
+    nq = nrec * nper
+    fj = np.repeat(lst, nper)
+    fo = np.arange(nq, dtype=np.uint64)
+    fpx = pts[..., 0].ravel().copy()
+    fpy = pts[..., 1].ravel().copy()
+    out = [np.zeros(nq) for _ in range(9)]
+    ok = np.zeros(nq, np.bool_)
+    sr, sg, sb, anx, any_, anz, apx, apy, apz = out
+    PK._interp_frags(PK.HEADLIGHT, rc, rok, fj, fo, fpx, fpy, nq, sr, sg, sb, ok, anx, any_, anz, apx, apy, apz)
+    assert ok.all()
+    got_n = np.stack([anx, any_, anz], axis=1).reshape(nrec, nper, 3)
+    got_p = np.stack([apx, apy, apz], axis=1).reshape(nrec, nper, 3)
+    scale_n = np.abs(nrm[rec_v]).max(axis=(1, 2))[:, None, None]
+    np.testing.assert_allclose(got_n, want_n, rtol=0, atol=1e-10 * scale_n.max())
+    np.testing.assert_allclose(got_p, want_p, rtol=0, atol=1e-10)
+    # the run path: a row of pixels of one record
+    for r in (0, 1):
+        py = float(pts[r, 0, 1])
+        x_lo = int(np.floor(pts[r, :, 0].min()))
+        n = 8
+        run_out = [np.zeros(n) for _ in range(9)]
+        run_ok = np.zeros(n, np.bool_)
+        PK._interp_run(PK.HEADLIGHT, rc, r, 0, n, py, x_lo + 0.5, *run_out[:3], run_ok, *run_out[3:])
+        px = x_lo + 0.5 + np.arange(n)
+        fr = [np.zeros(n) for _ in range(9)]
+        fr_ok = np.zeros(n, np.bool_)
+        PK._interp_frags(PK.HEADLIGHT, rc, rok, np.full(n, r, np.uint64), np.arange(n, dtype=np.uint64), px,
+                         np.full(n, py), n, *fr[:3], fr_ok, *fr[3:])
+        good = fr_ok & run_ok
+        for k in range(3, 9):
+            np.testing.assert_allclose(run_out[k][good], fr[k][good], rtol=1e-12, atol=1e-12)
