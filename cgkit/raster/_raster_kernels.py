@@ -206,20 +206,57 @@ def _span(r, step, k0, k1):
     return k0, k1
 
 
+#: Boxes from this many pixels wide walk each row's groups of 4 only from a bound on its
+#: covered span (:func:`_row_range`), not across the whole box (about half of a
+#: triangle's box is outside it). Visibility pass alone, one process, bit-identical,
+#: min of 3 to 8: soup of 1M at 4096^2 1 spp 632.7 -> 461.7 ms, 4x 3139 -> 2287 ms;
+#: sphere 10k at 4096^2 47.5 -> 39.3 ms (4x 168.5 -> 137.0 ms), sphere 100k 50.9 ->
+#: 46.5 ms; soup at 512^2 and 1080p even (46.7 / 47.0 ms, 101.7 / 101.3 ms); spheres
+#: of 1M and 4M at 4096^2 lose 1-4% (1M: 80.8 -> 82.5 ms, 4x 265.6 -> 277.1 ms). The
+#: pixel indices of XOFF are unsigned there: with a signed one the compiler adds the
+#: negative-index wrap-around to the loop (soup 4096^2 484.6 ms, sphere 1M 83.1 ms).
+ROW_RANGE_MIN = 8
+
+
+@jit(inline="always")
+def _row_range(r0, r1, r2, q0, q1, q2, step0, step1, step2, n):
+    """``(ka, kb)``: pixels ``k`` outside ``[ka, kb]`` of a box row (``0 <= k < n``) have a
+    negative edge value ``r_i + k step_i``; ``q_i = -1 / step_i`` (0 where the step is
+    0). From floating-point quotients widened by a pixel each way (the exact edge test
+    still decides every pixel); ``kb < ka`` when no pixel can be inside."""
+    lo = 0.0
+    hi = n - 1.0
+    x0 = r0 * q0
+    x1 = r1 * q1
+    x2 = r2 * q2
+    lo = max(lo, x0 - 1.0) if step0 > 0 else lo
+    hi = min(hi, x0 + 1.0) if step0 < 0 else hi
+    lo = max(lo, x1 - 1.0) if step1 > 0 else lo
+    hi = min(hi, x1 + 1.0) if step1 < 0 else hi
+    lo = max(lo, x2 - 1.0) if step2 > 0 else lo
+    hi = min(hi, x2 + 1.0) if step2 < 0 else hi
+    if lo > hi:
+        return np.int64(0), np.int64(-1)
+    return np.int64(lo), np.int64(hi)
+
+
 @jit
-def _box_row_ties(zb, ib, row, n4, n, r0, r1, r2, step0, step1, step2, pa, xb, dy, pc, tid):
+def _box_row_ties(zb, ib, row, ka, n4, n, r0, r1, r2, step0, step1, step2, pa, xb, dy, pc, tid):
     """One box row of :func:`_raster_tile`'s branch-free path for a record that also wins
-    the samples of equal depth held by a larger id (the bin's second part)."""
-    zr = zb[row:row + n4]
-    ir = ib[row:row + n4]
-    for k in range(n4):
+    the samples of equal depth held by a larger id (the bin's second part): the ``n4``
+    pixels from ``ka``."""
+    zr = zb[row + ka:row + ka + n4]
+    ir = ib[row + ka:row + ka + n4]
+    ku = np.uint64(ka)
+    for j in range(n4):
+        k = ka + j
         inside = (((r0 + k * step0) | (r1 + k * step1) | (r2 + k * step2)) >= 0) & (k < n)
-        d = np.float32(pa * (xb + XOFF[k]) + dy + pc)
-        z = zr[k]
-        i = ir[k]
+        d = np.float32(pa * (xb + XOFF[ku + np.uint64(j)]) + dy + pc)
+        z = zr[j]
+        i = ir[j]
         c = inside & ((d < z) | ((d == z) & (tid < i)))
-        zr[k] = d if c else z
-        ir[k] = tid if c else i
+        zr[j] = d if c else z
+        ir[j] = tid if c else i
 
 
 @jit
@@ -372,6 +409,12 @@ def _raster_tile(tile, bxy, bpl, bins, tile_start, tile_split, width, height, ts
                     # lanes, the pixels past the box included, keep their values)
                     n = px1 - px0 + 1
                     n4 = (n + 3) & ~3
+                    ranged = n >= ROW_RANGE_MIN
+                    q0 = q1 = q2 = 0.0
+                    if ranged:
+                        q0 = -1.0 / step0 if step0 != 0 else 0.0
+                        q1 = -1.0 / step1 if step1 != 0 else 0.0
+                        q2 = -1.0 / step2 if step2 != 0 else 0.0
                     for s in range(ns):
                         xb = px0 + sfx[s]
                         for py in range(py0, py1 + 1):
@@ -379,19 +422,28 @@ def _raster_tile(tile, bxy, bpl, bins, tile_start, tile_split, width, height, ts
                                                     c2 + e2s[s], px0, py)
                             row = s * plane + (py - ty0) * tw - tx0 + px0
                             dy = pb * (py + sfy[s])
+                            ka = np.int64(0)
+                            m4 = n4
+                            if ranged:
+                                ka, kb = _row_range(r0, r1, r2, q0, q1, q2, step0, step1, step2, n)
+                                if kb < ka:
+                                    continue
+                                m4 = (kb - ka + 4) & ~3
                             if ties:  # (a function of its own: a second copy here slows the first part's)
-                                _box_row_ties(zb, ib, row, n4, n, r0, r1, r2, step0, step1, step2, pa, xb, dy, pc,
-                                              tid)
+                                _box_row_ties(zb, ib, row, ka, m4, n, r0, r1, r2, step0, step1, step2, pa, xb, dy,
+                                              pc, tid)
                                 continue
-                            zr = zb[row:row + n4]
-                            ir = ib[row:row + n4]
-                            for k in range(n4):
+                            zr = zb[row + ka:row + ka + m4]
+                            ir = ib[row + ka:row + ka + m4]
+                            ku = np.uint64(ka)
+                            for j in range(m4):
+                                k = ka + j
                                 inside = (((r0 + k * step0) | (r1 + k * step1) | (r2 + k * step2)) >= 0) & (k < n)
-                                d = np.float32(pa * (xb + XOFF[k]) + dy + pc)
-                                z = zr[k]
+                                d = np.float32(pa * (xb + XOFF[ku + np.uint64(j)]) + dy + pc)
+                                z = zr[j]
                                 c = inside & (d < z)
-                                zr[k] = d if c else z
-                                ir[k] = tid if c else ir[k]
+                                zr[j] = d if c else z
+                                ir[j] = tid if c else ir[j]
                     continue
                 for py in range(py0, py1 + 1):
                     r0, r1, r2 = _row_edges(a0, b0_, c0, a1, b1_, c1, a2, b2_, c2, px0, py)

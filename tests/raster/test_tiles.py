@@ -136,7 +136,8 @@ def _reference_zbuffer(geometry, offsets, w, h, state=None, id_base=0):
 @pytest.mark.parametrize("samples", [1, 4, 9])
 @pytest.mark.parametrize("w, h, largest", [(W, H, 25.0), (420, 37, 160.0)])
 def test_visibility_pass_equals_a_brute_force_zbuffer(samples, w, h, largest):
-    """Slivers, small and large triangles (the box and the span paths of the pass), ties."""
+    """Slivers, small and large triangles (the box path, its rows walked from a bound on
+    the covered span, and the span path of the pass), ties."""
     clip, faces = _scene(17, w, h, largest)
     clip[:, 3] = np.abs(clip[:, 3])  # no clipping: every record is a face
     offsets = sample_pattern(samples)
@@ -144,6 +145,7 @@ def test_visibility_pass_equals_a_brute_force_zbuffer(samples, w, h, largest):
     xy = g.rec_xy[g.rec_face >= 0]
     box = xy[:, 0::2].max(1) // 256 - np.maximum(xy[:, 0::2].min(1) // 256, 0)
     assert (box >= R.SPAN_MIN).sum() >= 5 or w == W  # the wide scene exercises the span path
+    assert ((box + 1 >= R.ROW_RANGE_MIN) & (box < R.SPAN_MIN)).sum() >= 20  # and the bounded box rows
     ref_depth, ref_ids = _reference_zbuffer(g, offsets, w, h)
     assert (ref_ids >= 0).mean() > 0.5
     for tile in (None, 5, (w, h)):
