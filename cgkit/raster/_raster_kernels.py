@@ -240,6 +240,20 @@ def _row_range(r0, r1, r2, q0, q1, q2, step0, step1, step2, n):
     return np.int64(lo), np.int64(hi)
 
 
+@jit(inline="always")
+def _float_edges(r0, r1, r2, step0, step1, step2):
+    """A box row's edge values and steps as float64, for the branch-free loops' test
+    ``r_i + k step_i >= 0`` (k < SPAN_MIN + 4) as ``f_i + XOFF[k] g_i >= 0.0``: the
+    product is exact (|step| < 2**35 in the guard band) and the sum has the sign of
+    the exact integer (exact below 2**53; beyond, the integer is far from zero and
+    the rounding cannot reach it). AVX2 has no 64-bit integer multiply: the float
+    form is the faster vector loop (visibility pass alone, bit-identical, min of 8:
+    soup 1M 512^2 47.5 -> 44.2 ms, 4096^2 453.0 -> 397.4 ms; sphere 1M 4096^2 83.6 ->
+    78.6 ms)."""
+    return (np.float64(r0), np.float64(r1), np.float64(r2), np.float64(step0), np.float64(step1),
+            np.float64(step2))
+
+
 @jit
 def _box_row_ties(zb, ib, row, ka, n4, n, r0, r1, r2, step0, step1, step2, pa, xb, dy, pc, tid):
     """One box row of :func:`_raster_tile`'s branch-free path for a record that also wins
@@ -248,10 +262,12 @@ def _box_row_ties(zb, ib, row, ka, n4, n, r0, r1, r2, step0, step1, step2, pa, x
     zr = zb[row + ka:row + ka + n4]
     ir = ib[row + ka:row + ka + n4]
     ku = np.uint64(ka)
+    f0, f1, f2, g0, g1, g2 = _float_edges(r0, r1, r2, step0, step1, step2)
     for j in range(n4):
         k = ka + j
-        inside = (((r0 + k * step0) | (r1 + k * step1) | (r2 + k * step2)) >= 0) & (k < n)
-        d = np.float32(pa * (xb + XOFF[ku + np.uint64(j)]) + dy + pc)
+        xk = XOFF[ku + np.uint64(j)]
+        inside = (f0 + xk * g0 >= 0.0) & (f1 + xk * g1 >= 0.0) & (f2 + xk * g2 >= 0.0) & (k < n)
+        d = np.float32(pa * (xb + xk) + dy + pc)
         z = zr[j]
         i = ir[j]
         c = inside & ((d < z) | ((d == z) & (tid < i)))
@@ -436,10 +452,12 @@ def _raster_tile(tile, bxy, bpl, bins, tile_start, tile_split, width, height, ts
                             zr = zb[row + ka:row + ka + m4]
                             ir = ib[row + ka:row + ka + m4]
                             ku = np.uint64(ka)
+                            f0, f1, f2, g0, g1, g2 = _float_edges(r0, r1, r2, step0, step1, step2)
                             for j in range(m4):
                                 k = ka + j
-                                inside = (((r0 + k * step0) | (r1 + k * step1) | (r2 + k * step2)) >= 0) & (k < n)
-                                d = np.float32(pa * (xb + XOFF[ku + np.uint64(j)]) + dy + pc)
+                                xk = XOFF[ku + np.uint64(j)]
+                                inside = (f0 + xk * g0 >= 0.0) & (f1 + xk * g1 >= 0.0) & (f2 + xk * g2 >= 0.0) & (k < n)
+                                d = np.float32(pa * (xb + xk) + dy + pc)
                                 z = zr[j]
                                 c = inside & (d < z)
                                 zr[j] = d if c else z
