@@ -156,6 +156,39 @@ def test_visibility_pass_equals_a_brute_force_zbuffer(samples, w, h, largest):
         np.testing.assert_array_equal(depth, ref_depth, err_msg=str(tile))
 
 
+@pytest.mark.parametrize("samples", [1, 4])
+def test_long_slivers_reaching_the_guard_band_match_the_brute_force_zbuffer(samples):
+    """Near-vertical slivers whose far vertices lie up to 1e5 px above and below the
+    screen, less than SPAN_MIN wide on it: the box rows' edge values reach 2**41 and
+    their steps 2**33, where the float64 edge test must keep the integers' signs. A
+    third of them have an exactly vertical edge through a column of pixel centers
+    (edge value 0 there, the top-left rule decides)."""
+    rng = np.random.default_rng(5)
+    w, h = 160, 48
+    n = 120
+    top = np.c_[rng.uniform(0, w, n), rng.uniform(5e4, 1e5, n)]
+    bottom = top * [1.0, -1.0] + np.c_[rng.uniform(-60, 60, n), np.zeros(n)]
+    vertical = np.arange(n) % 3 == 0
+    top[vertical, 0] = rng.integers(0, w, vertical.sum()) + 0.5
+    bottom[vertical, 0] = top[vertical, 0]
+    third = bottom + np.c_[rng.uniform(0.5, 40.0, n) * rng.choice([-1.0, 1.0], n), rng.uniform(-3.0, 3.0, n)]
+    xy = np.stack([top, bottom, third], axis=1).reshape(-1, 2)
+    depth = np.repeat(rng.uniform(0.05, 0.95, n), 3)
+    clip = clip_from_screen(xy, w, h, z=1 - 2 * depth)
+    faces = np.arange(3 * n).reshape(n, 3)
+    offsets = sample_pattern(samples)
+    g = triangle_setup(clip, faces, w, h)
+    xyr = g.rec_xy[g.rec_face >= 0].astype(np.int64)
+    assert np.abs(xyr[:, 1::2]).max() > 256 * 4e4  # (1/256 px) far beyond the screen
+    ref_depth, ref_ids = _reference_zbuffer(g, offsets, w, h)
+    assert (ref_ids >= 0).mean() > 0.3
+    depth = np.empty((h, w, samples), np.float32)
+    ids = np.empty((h, w, samples), np.int32)
+    visibility_pass(g, g.order, offsets, depth, ids, 0, fresh=True)
+    np.testing.assert_array_equal(ids, ref_ids)
+    np.testing.assert_array_equal(depth, ref_depth)
+
+
 @pytest.mark.parametrize("samples", [1, 4, 9])
 def test_a_second_draw_call_is_tested_against_the_first_like_the_brute_force_zbuffer(samples):
     """The second pass reads the first one's samples into its tiles and writes them back."""
