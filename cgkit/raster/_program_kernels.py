@@ -129,13 +129,14 @@ def program_fragments_kernel(kind, params, normals, positions, faces, face, bary
 # [13:22] the face's three normals, [22:31] its three positions.
 _CACHE = 31
 
-# The band passes' record rows (:func:`_gather_records`) add, from [_AFFINE], the
-# perspective numerators as affine functions of the offset (dx, dy) from the record's
-# vertex 0: ``sum_i w_i l_i`` (their sum ``qs``), then ``sum_i w_i l_i n_i`` for the
+# The band passes' record rows (:func:`_gather_records`): for DEPTH the first 13 values
+# of :func:`_load_record`'s cache; for the other kinds the record's vertex 0 (x, y), then
+# from [_AFFINE] the perspective numerators as affine functions of the offset (dx, dy)
+# from it: ``sum_i w_i l_i`` (their sum ``qs``), then ``sum_i w_i l_i A_i`` for the
 # normal's three and the position's three components, each as (value at vertex 0,
 # d/dx, d/dy).
-_AFFINE = _CACHE
-_ROW = _AFFINE + 21
+_AFFINE = 2
+_ROW = _AFFINE + 21  # (at least the 13 of a DEPTH row)
 
 
 @jit(inline="always")
@@ -255,11 +256,11 @@ def _row_runs(ids, n, rs, rt):
 @jit(inline="always")
 def _gather_records(rt, lst, n, slot, lo, hi, kind, rec_face, rec_map, faces, vscr, normals, positions, rm, rv, rc,
                     rok):
-    """For ``k < n``, run ``j = lst[k]``: fill ``rc[slot[j]]`` (the layout of
-    :func:`_load_record`'s cache) with record ``rt[j]``, level by level (record, face,
-    vertices) so that the loads of different runs are independent and their cache
-    misses overlap; ``rok[slot[j]]`` as :func:`_load_record`'s result (False outside
-    ``[lo, hi)``), ``rm[slot[j]]`` the map; ``rv`` (n, 3) is scratch."""
+    """For ``k < n``, run ``j = lst[k]``: fill ``rc[slot[j]]`` (the record rows' layout,
+    see ``_AFFINE``) with record ``rt[j]``, level by level (record, face, vertices) so
+    that the loads of different runs are independent and their cache misses overlap;
+    ``rok[slot[j]]`` as :func:`_load_record`'s result (False outside ``[lo, hi)``),
+    ``rm[slot[j]]`` the map; ``rv`` (n, 3) is scratch."""
     for k in range(n):
         j = lst[k]
         d = slot[j]
@@ -282,40 +283,43 @@ def _gather_records(rt, lst, n, slot, lo, hi, kind, rec_face, rec_map, faces, vs
         b = rv[k, 1]
         c = rv[k, 2]
         # the record's screen vertices: the face's, the last two swapped for map -2
-        s1 = b if rm[d] == -1 else c
-        s2 = c if rm[d] == -1 else b
-        for q in range(4):
-            rc[d, q] = vscr[a, q]
-            rc[d, 4 + q] = vscr[s1, q]
-            rc[d, 8 + q] = vscr[s2, q]
-        x0, y0, x1, y1, x2, y2 = rc[d, 0], rc[d, 1], rc[d, 4], rc[d, 5], rc[d, 8], rc[d, 9]
+        unswapped = rm[d] == -1
+        s1 = b if unswapped else c
+        s2 = c if unswapped else b
+        x0, y0, d0, w0 = vscr[a, 0], vscr[a, 1], vscr[a, 2], vscr[a, 3]
+        x1, y1, d1, w1 = vscr[s1, 0], vscr[s1, 1], vscr[s1, 2], vscr[s1, 3]
+        x2, y2, d2, w2 = vscr[s2, 0], vscr[s2, 1], vscr[s2, 2], vscr[s2, 3]
         area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
         rok[d] = rok[d] & (area != 0.0)
-        rc[d, 12] = 1.0 / area if area != 0.0 else 0.0
-        if kind != DEPTH:  # the attributes in the face's vertex order (the barycentrics are mapped back)
-            for q in range(3):
-                rc[d, 13 + q] = normals[a, q]
-                rc[d, 16 + q] = normals[b, q]
-                rc[d, 19 + q] = normals[c, q]
-                if kind == HEADLIGHT:
-                    rc[d, 22 + q] = positions[a, q]
-                    rc[d, 25 + q] = positions[b, q]
-                    rc[d, 28 + q] = positions[c, q]
-            _affine_numerators(rc, d, rm[d] == -1)
+        ia = 1.0 / area if area != 0.0 else 0.0
+        rc[d, 0] = x0
+        rc[d, 1] = y0
+        if kind == DEPTH:
+            rc[d, 2] = d0
+            rc[d, 3] = w0
+            rc[d, 4] = x1
+            rc[d, 5] = y1
+            rc[d, 6] = d1
+            rc[d, 7] = w1
+            rc[d, 8] = x2
+            rc[d, 9] = y2
+            rc[d, 10] = d2
+            rc[d, 11] = w2
+            rc[d, 12] = ia
+        else:
+            _affine_numerators(rc, d, x0, y0, w0, x1, y1, w1, x2, y2, w2, ia, a, s1, s2, kind == HEADLIGHT,
+                               normals, positions)
 
 
 @jit(inline="always")
-def _affine_numerators(rc, d, unswapped):
-    """Fill ``rc[d, _AFFINE:_ROW]`` from the record row's vertices, 1/area and
-    attributes (see ``_AFFINE``): with ``l_i`` the screen barycentrics (gradients
-    ``g_i``, ``l = (1, 0, 0)`` at vertex 0) and ``w_i`` the vertices' 1/w, a numerator
-    ``sum_i w_i l_i A_i`` is ``w_0 A_0 + dx sum_i w_i g_ix A_i + dy sum_i w_i g_iy A_i``.
-    The attributes are in the face's order; ``unswapped``: the record's vertices 1
-    and 2 are the face's (map -1), else swapped."""
-    ia = rc[d, 12]
-    x0, y0, w0 = rc[d, 0], rc[d, 1], rc[d, 3]
-    x1, y1, w1 = rc[d, 4], rc[d, 5], rc[d, 7]
-    x2, y2, w2 = rc[d, 8], rc[d, 9], rc[d, 11]
+def _affine_numerators(rc, d, x0, y0, w0, x1, y1, w1, x2, y2, w2, ia, v0, v1, v2, with_positions, normals,
+                       positions):
+    """Fill ``rc[d, _AFFINE:_ROW]`` from the record's screen vertices (x, y, 1/w), 1/area
+    and its vertices' (``v0, v1, v2``, in the record's order) normals and positions
+    (zeros without ``with_positions``): with ``l_i`` the screen barycentrics
+    (gradients ``g_i``, ``l = (1, 0, 0)`` at vertex 0) and ``w_i`` the vertices' 1/w, a
+    numerator ``sum_i w_i l_i A_i`` is ``w_0 A_0 + dx sum_i w_i g_ix A_i + dy sum_i
+    w_i g_iy A_i``."""
     g0x = (y1 - y2) * ia
     g0y = (x2 - x1) * ia
     g1x = (y2 - y0) * ia
@@ -329,13 +333,15 @@ def _affine_numerators(rc, d, unswapped):
     rc[d, _AFFINE] = w0
     rc[d, _AFFINE + 1] = u0x + u1x + u2x
     rc[d, _AFFINE + 2] = u0y + u1y + u2y
-    for k in range(6):
-        o = 13 + k if k < 3 else 19 + k  # normal components, then position components
-        a0 = rc[d, o]
-        fb = rc[d, o + 3]
-        fc = rc[d, o + 6]
-        a1 = fb if unswapped else fc  # the record's vertices 1 and 2
-        a2 = fc if unswapped else fb
+    for k in range(6):  # normal components, then position components
+        if k < 3:
+            a0 = normals[v0, k]
+            a1 = normals[v1, k]
+            a2 = normals[v2, k]
+        else:
+            a0 = positions[v0, k - 3] if with_positions else 0.0
+            a1 = positions[v1, k - 3] if with_positions else 0.0
+            a2 = positions[v2, k - 3] if with_positions else 0.0
         e = _AFFINE + 3 + 3 * k
         rc[d, e] = w0 * a0
         rc[d, e + 1] = u0x * a0 + u1x * a1 + u2x * a2
@@ -424,11 +430,12 @@ def _interp_run(kind, rc, j, i, n, py, cx, sr, sg, sb, ok, anx, any_, anz, apx, 
     record), in a loop the compiler vectorizes."""
     if i < 0:  # (never: tells the compiler the indices below are not negative)
         return
-    x0, y0, d0, w0 = rc[j, 0], rc[j, 1], rc[j, 2], rc[j, 3]
-    x1, y1, d1, w1 = rc[j, 4], rc[j, 5], rc[j, 6], rc[j, 7]
-    x2, y2, d2, w2 = rc[j, 8], rc[j, 9], rc[j, 10], rc[j, 11]
-    ia = rc[j, 12]
+    x0, y0 = rc[j, 0], rc[j, 1]
     if kind == DEPTH:
+        d0, w0 = rc[j, 2], rc[j, 3]
+        x1, y1, d1, w1 = rc[j, 4], rc[j, 5], rc[j, 6], rc[j, 7]
+        x2, y2, d2, w2 = rc[j, 8], rc[j, 9], rc[j, 10], rc[j, 11]
+        ia = rc[j, 12]
         for k in range(n):
             l0, l1, l2, _, _, _, qs = _weights(x0, y0, x1, y1, x2, y2, w0, w1, w2, ia, i + k + cx, py)
             ok[i + k] = (qs > 0.0) & (qs < np.inf)
@@ -622,11 +629,17 @@ def _record_cache(w, n):
 def _fragment_scratch(n, nslots):
     """The per-fragment scratch of the band passes for ``n`` fragments: the gathered
     records (``rm, rc, rok`` of ``nslots`` records, ``rv``: :func:`_gather_records`),
-    the fast-path flags and colors (``ok, sr, sg, sb``), the interpolated normals and positions and the
-    lighting terms (:func:`_light_span`). Inlined: the caller's loops see arrays of
-    their own allocations, which the compiler knows do not alias. Zeroed where a
-    kind leaves values unwritten (they stay finite)."""
-    return (np.empty(nslots, np.int64), np.empty((n, 3), np.int64), np.zeros((nslots, _ROW)),
+    the fast-path flags and colors (``ok, sr, sg, sb``), the interpolated normals and
+    positions and the lighting terms (:func:`_light_span`). Inlined: the caller's loops see arrays of
+    their own allocations, which the compiler knows do not alias. The per-fragment
+    arrays are zeroed where a kind leaves values unwritten (they stay finite); the
+    record rows are not: a gathered row holds every value its kind reads (the
+    positions' numerators as zeros without HEADLIGHT), and no other row is read.
+    Against zeroed rows of the full record layout (52 values, now 23), replayed, the
+    same float32 colors, min of 4 to 12: 1 spp 4096^2 sphere 4M 144.6 -> 129.5 ms,
+    soup 1M 206.6 -> 193.6 ms, 1080p sphere 1M 16.3 -> 13.9 ms; 4x 1080p sphere 1M
+    41.5 -> 34.4 ms, soup 1M 80.6 -> 70.3 ms."""
+    return (np.empty(nslots, np.int64), np.empty((n, 3), np.int64), np.empty((nslots, _ROW)),
             np.empty(nslots, np.bool_),
             np.zeros(n, np.bool_), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
             np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))
