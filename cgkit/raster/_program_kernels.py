@@ -286,25 +286,19 @@ def _gather_records(rt, lst, n, slot, lo, hi, kind, rec_face, rec_map, faces, vs
         unswapped = rm[d] == -1
         s1 = b if unswapped else c
         s2 = c if unswapped else b
-        x0, y0, d0, w0 = vscr[a, 0], vscr[a, 1], vscr[a, 2], vscr[a, 3]
-        x1, y1, d1, w1 = vscr[s1, 0], vscr[s1, 1], vscr[s1, 2], vscr[s1, 3]
-        x2, y2, d2, w2 = vscr[s2, 0], vscr[s2, 1], vscr[s2, 2], vscr[s2, 3]
+        x0, y0, w0 = vscr[a, 0], vscr[a, 1], vscr[a, 3]
+        x1, y1, w1 = vscr[s1, 0], vscr[s1, 1], vscr[s1, 3]
+        x2, y2, w2 = vscr[s2, 0], vscr[s2, 1], vscr[s2, 3]
         area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
         rok[d] = rok[d] & (area != 0.0)
         ia = 1.0 / area if area != 0.0 else 0.0
         rc[d, 0] = x0
         rc[d, 1] = y0
         if kind == DEPTH:
-            rc[d, 2] = d0
-            rc[d, 3] = w0
-            rc[d, 4] = x1
-            rc[d, 5] = y1
-            rc[d, 6] = d1
-            rc[d, 7] = w1
-            rc[d, 8] = x2
-            rc[d, 9] = y2
-            rc[d, 10] = d2
-            rc[d, 11] = w2
+            for q in range(4):
+                rc[d, q] = vscr[a, q]
+                rc[d, 4 + q] = vscr[s1, q]
+                rc[d, 8 + q] = vscr[s2, q]
             rc[d, 12] = ia
         else:
             _affine_numerators(rc, d, x0, y0, w0, x1, y1, w1, x2, y2, w2, ia, a, s1, s2, kind == HEADLIGHT,
