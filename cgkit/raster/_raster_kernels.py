@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._numba import jit, pjit, prange
-from ._setup_kernels import SUBPIXEL, SUBPIXEL_BITS, count_tiles, edge_functions, pixel_range
+from ._setup_kernels import SUBPIXEL, SUBPIXEL_BITS, count_tiles, edge_functions, pixel_range, tile_of, tile_shift
 
 
 @pjit
@@ -26,24 +26,27 @@ def bin_count_kernel(rec_face, rec_xy, order, width, height, tsx, tsy, ntx, oxmi
     """``counts[c, tile]``: how many triangles of chunk ``c`` touch each tile (empty slots skipped)."""
     nchunks = counts.shape[0]
     n = order.shape[0]
+    shx = tile_shift(tsx)
+    shy = tile_shift(tsy)
     for c in prange(nchunks):
         for i in range(c * n // nchunks, (c + 1) * n // nchunks):
             t = order[i]
             if rec_face[t] >= 0:
-                count_tiles(rec_xy, np.int64(t), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, counts, c)
+                count_tiles(rec_xy, np.int64(t), width, height, tsx, tsy, shx, shy, ntx, oxmin, oxmax, oymin, oymax,
+                            counts, c)
 
 
 @jit(inline="always")
-def _fill_tiles(rec_xy, rec_plane, t, width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, pos, bins, bxy, bpl,
-                c, off=0):
+def _fill_tiles(rec_xy, rec_plane, t, width, height, tsx, tsy, shx, shy, ntx, oxmin, oxmax, oymin, oymax, pos, bins,
+                bxy, bpl, c, off=0):
     """Append record ``t`` to the bins of the tiles it touches, at ``pos[c, off + tile]``:
     its index into ``bins``, a copy of its vertices and depth plane into ``bxy`` and
     ``bpl`` (so that the visibility pass reads each tile's records in sequence)."""
     px0, px1, py0, py1 = pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
     if px0 > px1 or py0 > py1:
         return
-    for ty in range(py0 // tsy, py1 // tsy + 1):
-        for tx in range(px0 // tsx, px1 // tsx + 1):
+    for ty in range(tile_of(py0, tsy, shy), tile_of(py1, tsy, shy) + 1):
+        for tx in range(tile_of(px0, tsx, shx), tile_of(px1, tsx, shx) + 1):
             k = off + ty * ntx + tx
             e = pos[c, k]
             bins[e] = t
@@ -61,12 +64,14 @@ def bin_fill_kernel(rec_face, rec_xy, rec_plane, order, width, height, tsx, tsy,
     positions ``pos[c, tile]`` (advanced in place)."""
     nchunks = pos.shape[0]
     n = order.shape[0]
+    shx = tile_shift(tsx)
+    shy = tile_shift(tsy)
     for c in prange(nchunks):
         for i in range(c * n // nchunks, (c + 1) * n // nchunks):
             t = order[i]
             if rec_face[t] >= 0:
-                _fill_tiles(rec_xy, rec_plane, np.int64(t), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax,
-                            pos, bins, bxy, bpl, c)
+                _fill_tiles(rec_xy, rec_plane, np.int64(t), width, height, tsx, tsy, shx, shy, ntx, oxmin, oxmax,
+                            oymin, oymax, pos, bins, bxy, bpl, c)
 
 
 @pjit
@@ -79,18 +84,20 @@ def bin_fill_faces_kernel(rec_face, rec_map, rec_xy, rec_plane, nf, kept, piece_
     tiles)."""
     nchunks = pos.shape[0]
     nt = pos.shape[1] // 2 if split else 0
+    shx = tile_shift(tsx)
+    shy = tile_shift(tsy)
     for c in prange(nchunks):
         s0 = c * nf // nchunks
         for s in range(s0, s0 + kept[c]):
             code = rec_face[s]
             if code >= 0:
-                _fill_tiles(rec_xy, rec_plane, np.int64(s), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax,
-                            pos, bins, bxy, bpl, c, nt if nt > 0 and rec_map[s] == -2 else 0)
+                _fill_tiles(rec_xy, rec_plane, np.int64(s), width, height, tsx, tsy, shx, shy, ntx, oxmin, oxmax,
+                            oymin, oymax, pos, bins, bxy, bpl, c, nt if nt > 0 and rec_map[s] == -2 else 0)
             elif code <= -2:
                 i = -2 - code
                 for t in range(nf + piece_off[i], nf + piece_off[i + 1]):
-                    _fill_tiles(rec_xy, rec_plane, np.int64(t), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin,
-                                oymax, pos, bins, bxy, bpl, c)
+                    _fill_tiles(rec_xy, rec_plane, np.int64(t), width, height, tsx, tsy, shx, shy, ntx, oxmin,
+                                oxmax, oymin, oymax, pos, bins, bxy, bpl, c)
 
 
 #: Bin entries rasterized between two refreshes of the hierarchical z.

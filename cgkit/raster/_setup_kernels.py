@@ -477,20 +477,38 @@ def pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax):
 
 
 @jit(inline="always")
-def count_tiles(rec_xy, t, width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax, counts, c):
+def tile_shift(ts):
+    """``log2(ts)`` for a power of two ``ts``, else -1 (see :func:`tile_of`)."""
+    sh = 0
+    while (np.int64(1) << sh) < ts:
+        sh += 1
+    return sh if (np.int64(1) << sh) == ts else -1
+
+
+@jit(inline="always")
+def tile_of(p, ts, sh):
+    """``p // ts`` for a pixel coordinate ``p >= 0``: a shift when ``ts = 2**sh``
+    (``sh = tile_shift(ts)``). The tile edges are run-time values, whose integer
+    division the compiler cannot turn into a shift: four of them per record cost
+    the setup's face pass and the fill pass more than their tile loops."""
+    return p >> sh if sh >= 0 else p // ts
+
+
+@jit(inline="always")
+def count_tiles(rec_xy, t, width, height, tsx, tsy, shx, shy, ntx, oxmin, oxmax, oymin, oymax, counts, c):
     """Add record ``t`` to ``counts[c, tile]`` of every tile its sample bounding box touches."""
     px0, px1, py0, py1 = pixel_range(rec_xy, t, width, height, oxmin, oxmax, oymin, oymax)
     if px0 > px1 or py0 > py1:
         return
-    count_range(px0, px1, py0, py1, tsx, tsy, ntx, counts, c)
+    count_range(px0, px1, py0, py1, tsx, tsy, shx, shy, ntx, counts, c)
 
 
 @jit(inline="always")
-def count_range(px0, px1, py0, py1, tsx, tsy, ntx, counts, c, off=0):
+def count_range(px0, px1, py0, py1, tsx, tsy, shx, shy, ntx, counts, c, off=0):
     """Add one to ``counts[c, off + tile]`` of every ``tsx`` x ``tsy`` tile that pixels
-    ``[px0, px1] x [py0, py1]`` touch."""
-    for ty in range(py0 // tsy, py1 // tsy + 1):
-        for tx in range(px0 // tsx, px1 // tsx + 1):
+    ``[px0, px1] x [py0, py1]`` (on the screen) touch; ``shx, shy``: :func:`tile_shift`."""
+    for ty in range(tile_of(py0, tsy, shy), tile_of(py1, tsy, shy) + 1):
+        for tx in range(tile_of(px0, tsx, shx), tile_of(px1, tsx, shx) + 1):
             counts[c, off + ty * ntx + tx] += 1
 
 
@@ -526,6 +544,8 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
     binning = counts.shape[0] > 0
     # flipped records counted apart (after the tiles' others) unless a face is clipped
     nt = counts.shape[1] // 2 if piece_off[piece_off.shape[0] - 1] == 0 else 0
+    shx = tile_shift(tsx)
+    shy = tile_shift(tsy)
     for c in prange(nchunks):
         f0 = c * nf // nchunks
         f1 = (c + 1) * nf // nchunks
@@ -553,8 +573,8 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
                 t += 1
                 if binning:
                     for p in range(nf + k, nf + k + n):
-                        count_tiles(rec_xy, np.int64(p), width, height, tsx, tsy, ntx, oxmin, oxmax, oymin, oymax,
-                                    counts, c)
+                        count_tiles(rec_xy, np.int64(p), width, height, tsx, tsy, shx, shy, ntx, oxmin, oxmax, oymin,
+                                    oymax, counts, c)
                 continue
             x0 = np.int64(vfix[i0, 0])
             y0 = np.int64(vfix[i0, 1])
@@ -592,7 +612,7 @@ def face_kernel(faces, clip, vscr, vfix, vcode, width, height, cull, clipmask, g
                               vscr[i2, 0], vscr[i2, 1], vscr[i1, 0], vscr[i1, 1], rec_face, rec_map, rec_xy,
                               rec_plane)
             if binning:  # the sample bounding box found above is the record's pixel range
-                count_range(sx0, sx1, sy0, sy1, tsx, tsy, ntx, counts, c, 0 if r == 1 else nt)
+                count_range(sx0, sx1, sy0, sy1, tsx, tsy, shx, shy, ntx, counts, c, 0 if r == 1 else nt)
             t += 1
         kept[c] = t - f0 if in_range else -1
         for e in range(t, f1):
